@@ -1,5 +1,6 @@
 //! Validation errors of contact-law parameters and the time-step check.
 
+use tamis_core::CoreError;
 use thiserror::Error;
 
 /// An invalid contact parameter. Every message names the parameter, its value and the bound.
@@ -108,20 +109,24 @@ pub(crate) fn restitution(what: &'static str, value: f64) -> Result<f64, Contact
 
 /// The time-step check engines call when a scene is built: `dt` (s) must not exceed t_c/10,
 /// where `t_c` (s) is the shortest contact duration of the scene's pair classes
-/// ([`crate::NormalLaw::contact_time`]). The thesis runs at dt = t_c/100 (§3.5.3).
+/// ([`crate::NormalLaw::contact_time`]). The thesis runs at dt = t_c/100 (§3.5.3). The check
+/// itself is [`tamis_core::check_time_step`]; this maps its errors to [`ContactError`].
 ///
 /// # Errors
-/// [`ContactError::TimeStep`] naming both values, or [`ContactError::NotPositive`] when `dt`
-/// or `t_c` is not a positive number.
+/// [`ContactError::TimeStep`] naming both values, or [`ContactError::NotFinite`] /
+/// [`ContactError::NotPositive`] when `dt` or `t_c` is not a positive number.
 pub fn check_time_step(dt: f64, t_c: f64) -> Result<(), ContactError> {
-    positive("time step dt (s)", dt)?;
-    positive("contact time t_c (s)", t_c)?;
-    let limit = t_c / 10.0;
-    if dt > limit {
-        Err(ContactError::TimeStep { dt, limit })
-    } else {
-        Ok(())
-    }
+    tamis_core::check_time_step(dt, t_c).map_err(|e| match e {
+        CoreError::TimeStepTooLarge { dt, limit, .. } => ContactError::TimeStep { dt, limit },
+        CoreError::NotFinite { what, value } => ContactError::NotFinite { what, value },
+        CoreError::NotPositive { what, value } => ContactError::NotPositive { what, value },
+        // The check returns no other variant; name the step and its bound all the same.
+        _ => ContactError::OutOfRange {
+            what: "dt",
+            value: dt,
+            range: "(0, t_c/10]",
+        },
+    })
 }
 
 #[cfg(test)]
@@ -135,8 +140,17 @@ mod tests {
         assert!(s.contains("dt = 4e-6 s"), "{s}");
         assert!(s.contains("t_c/10 = 2.9e-6 s"), "{s}");
         assert!(check_time_step(2.9e-6, 2.9e-5).is_ok());
-        assert!(check_time_step(-1.0, 2.9e-5).is_err());
-        assert!(check_time_step(1e-7, f64::NAN).is_err());
+        assert_eq!(
+            check_time_step(-1.0, 2.9e-5),
+            Err(ContactError::NotPositive {
+                what: "dt",
+                value: -1.0
+            })
+        );
+        assert!(matches!(
+            check_time_step(1e-7, f64::NAN),
+            Err(ContactError::NotFinite { what: "t_c", .. })
+        ));
     }
 
     #[test]

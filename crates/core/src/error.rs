@@ -80,6 +80,18 @@ pub enum CoreError {
         /// The axis.
         axis: usize,
     },
+    /// A time step is too large for the shortest contact ([`crate::check_time_step`]).
+    #[error(
+        "dt = {dt:e} s exceeds t_c/10 = {limit:e} s (t_c = {t_c:e} s): reduce dt to at most t_c/10 (the thesis uses dt = t_c/100)"
+    )]
+    TimeStepTooLarge {
+        /// The time step, s.
+        dt: f64,
+        /// The contact duration, s.
+        t_c: f64,
+        /// `t_c / 10`, s.
+        limit: f64,
+    },
     /// Serialisation or deserialisation failed.
     #[error("state (de)serialisation failed: {0}")]
     Codec(String),

@@ -56,6 +56,33 @@ pub fn check_positive(what: &'static str, value: f64) -> Result<f64, CoreError> 
     }
 }
 
+/// Checks that a time step `dt` (s) resolves the shortest contact duration `t_c` (s):
+/// `0 < dt <= t_c / 10`. The thesis runs at dt = t_c/100 (§3.5.3); beyond t_c/10 a contact
+/// spans fewer than ten steps. A relative slack of 1e-9 lets dt = t_c/10 computed elsewhere pass
+/// despite round-off. The one implementation behind `tamis_integrate::check_time_step` and
+/// `tamis_contact::check_time_step`.
+///
+/// ```
+/// assert!(tamis_core::check_time_step(2.9e-6, 2.9e-5).is_ok());
+/// let e = tamis_core::check_time_step(4e-6, 2.9e-5).unwrap_err().to_string();
+/// assert!(e.contains("dt = 4e-6 s exceeds t_c/10 = 2.9e-6 s"), "{e}");
+/// assert!(tamis_core::check_time_step(f64::NAN, 2.9e-5).is_err());
+/// assert!(tamis_core::check_time_step(1e-7, 0.0).is_err());
+/// ```
+///
+/// # Errors
+/// [`CoreError::NotFinite`] or [`CoreError::NotPositive`] naming `"dt"` or `"t_c"`, and
+/// [`CoreError::TimeStepTooLarge`] naming `dt`, `t_c/10` and `t_c`.
+pub fn check_time_step(dt: f64, t_c: f64) -> Result<(), CoreError> {
+    check_positive("dt", dt)?;
+    check_positive("t_c", t_c)?;
+    let limit = t_c / 10.0;
+    if dt > limit * (1.0 + 1e-9) {
+        return Err(CoreError::TimeStepTooLarge { dt, t_c, limit });
+    }
+    Ok(())
+}
+
 /// Checks that every component of `v` is finite.
 pub fn check_finite_vec(what: &'static str, v: DVec3) -> Result<DVec3, CoreError> {
     if v.is_finite() {

@@ -56,8 +56,9 @@
 //! by (dt_new/dt_old)^n before predicting (exact for the polynomial the scheme carries).
 
 use glam::DVec3;
+use serde::{Deserialize, Serialize};
 
-use crate::{Integrator, State};
+use crate::{IntegrateError, Integrator, State, check_columns};
 
 /// Binomial coefficients C(m, j) for m, j < 6.
 const BINOM: [[f64; 6]; 6] = [
@@ -91,7 +92,10 @@ pub const fn coefficients(k: usize) -> [f64; 6] {
 type Higher = [DVec3; 4];
 
 /// `K`-value Gear predictor–corrector, K ∈ {3, 4, 5, 6}; see the module docs.
-#[derive(Debug, Clone)]
+///
+/// Its saved state ([`Integrator::save`]) is the integrator itself: the scaled higher
+/// derivatives and the dt they are scaled with.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Gear<const K: usize, const ROT: bool> {
     /// q_2..q_{K−1} of translation, scaled with `scale`.
     q: Vec<Higher>,
@@ -213,6 +217,7 @@ impl<const K: usize, const ROT: bool> Integrator for Gear<K, ROT> {
         5 => 5,
         _ => 6,
     };
+    type Saved = Self;
 
     fn len(&self) -> usize {
         self.q.len()
@@ -238,6 +243,41 @@ impl<const K: usize, const ROT: bool> Integrator for Gear<K, ROT> {
     fn clear(&mut self) {
         self.q.clear();
         self.qr.clear();
+    }
+
+    fn save(&self) -> Self {
+        self.clone()
+    }
+
+    fn load(&mut self, saved: Self) -> Result<(), IntegrateError> {
+        check_columns::<Self>("qr", saved.q.len(), saved.qr.len())?;
+        if !(saved.scale.is_finite() && saved.scale > 0.0) {
+            return Err(IntegrateError::BadState {
+                scheme: Self::NAME,
+                detail: format!(
+                    "derivative scale dt = {:e} s must be finite and > 0",
+                    saved.scale
+                ),
+            });
+        }
+        // Entries beyond q_{K-1} are never written: non-zero ones mean another K wrote the state.
+        let n = saved.q.len();
+        let tail = saved
+            .q
+            .iter()
+            .chain(&saved.qr)
+            .position(|h| h[K - 2..].iter().any(|d| *d != DVec3::ZERO));
+        if let Some(i) = tail.map(|i| i % n) {
+            return Err(IntegrateError::BadState {
+                scheme: Self::NAME,
+                detail: format!(
+                    "particle {i} carries derivatives beyond q_{} (state of a higher-order scheme)",
+                    K - 1
+                ),
+            });
+        }
+        *self = saved;
+        Ok(())
     }
 
     #[inline]

@@ -65,6 +65,9 @@
 #![warn(missing_docs)]
 
 use glam::DVec3;
+use serde::Serialize;
+use serde::de::DeserializeOwned;
+use tamis_core::CoreError;
 use thiserror::Error;
 
 pub mod gear;
@@ -102,35 +105,58 @@ pub enum IntegrateError {
         /// Its value, s.
         value: f64,
     },
+    /// A saved state ([`Integrator::load`]) is inconsistent with the scheme.
+    #[error("{scheme} integrator state cannot be loaded: {detail}")]
+    BadState {
+        /// The scheme's [`Integrator::NAME`].
+        scheme: &'static str,
+        /// What is wrong.
+        detail: String,
+    },
+    /// Any other validation error of the shared model.
+    #[error(transparent)]
+    Core(CoreError),
 }
 
 /// Checks that a time step resolves the shortest contact: `0 < dt <= t_c / 10`.
 ///
 /// The thesis uses dt = t_c/100 (§3.5.3); beyond t_c/10 a contact is resolved by fewer than ten
 /// steps and no scheme here keeps e_n within a few per cent (see `docs/accuracy/contact.md`).
+/// The check itself is [`tamis_core::check_time_step`]; this maps its errors to this crate's.
 ///
 /// # Errors
 /// [`IntegrateError::TimeStepTooLarge`] naming both `dt` and `t_c/10`, or
 /// [`IntegrateError::NotPositive`] for a non-finite or non-positive input.
 pub fn check_time_step(dt: f64, t_c: f64) -> Result<(), IntegrateError> {
-    if !(dt.is_finite() && dt > 0.0) {
-        return Err(IntegrateError::NotPositive {
-            what: "dt",
-            value: dt,
-        });
+    tamis_core::check_time_step(dt, t_c).map_err(|e| match e {
+        CoreError::TimeStepTooLarge { dt, t_c, limit } => {
+            IntegrateError::TimeStepTooLarge { dt, t_c, limit }
+        }
+        CoreError::NotFinite { what, value } | CoreError::NotPositive { what, value } => {
+            IntegrateError::NotPositive { what, value }
+        }
+        other => IntegrateError::Core(other),
+    })
+}
+
+/// Checks that a rotation column has the length `ROTATION` implies (`n`, or 0 without rotation).
+pub(crate) fn check_columns<I: Integrator>(
+    column: &'static str,
+    n: usize,
+    rot_len: usize,
+) -> Result<(), IntegrateError> {
+    let want = if I::ROTATION { n } else { 0 };
+    if rot_len == want {
+        Ok(())
+    } else {
+        Err(IntegrateError::BadState {
+            scheme: I::NAME,
+            detail: format!(
+                "rotation column {column} has {rot_len} entries, expected {want} for {n} particles with rotation {}",
+                I::ROTATION
+            ),
+        })
     }
-    if !(t_c.is_finite() && t_c > 0.0) {
-        return Err(IntegrateError::NotPositive {
-            what: "t_c",
-            value: t_c,
-        });
-    }
-    let limit = t_c / 10.0;
-    // A relative slack of 1e-9 so that dt = t_c/10 computed elsewhere passes despite round-off.
-    if dt > limit * (1.0 + 1e-9) {
-        return Err(IntegrateError::TimeStepTooLarge { dt, t_c, limit });
-    }
-    Ok(())
 }
 
 /// The engine's kinematic columns lent to an integrator for one call.
@@ -162,6 +188,14 @@ impl<'a> State<'a> {
 ///
 /// Kernels are infallible and allocation-free; `dt` is validated once by the caller with
 /// [`check_time_step`]. `Clone` so a prepared state can be replayed (benchmarks, restarts).
+///
+/// # Checkpoints
+/// [`Integrator::save`] exports everything the scheme keeps besides the engine's columns
+/// (previous displacements, accelerations, higher derivatives, the dt they are scaled with) as
+/// a serialisable [`Integrator::Saved`]; [`Integrator::load`] puts it back. Saving after a
+/// `correct`, storing the engine's columns alongside, and loading both into a fresh integrator
+/// and engine continues the run bit for bit (with a bit-exact format such as bincode). Neither
+/// touches the hot loop.
 pub trait Integrator: Clone {
     /// Short name used in reports ("stormer", "vv-half", "gear4"…).
     const NAME: &'static str;
@@ -174,6 +208,9 @@ pub trait Integrator: Clone {
     /// step: 1 for schemes that predict to t + dt (velocity Verlet, Gear), 0 for Störmer (3.51),
     /// which evaluates a(t) at x(t). Used to time-stamp force samples.
     const FORCE_OFFSET: f64 = 1.0;
+
+    /// The scheme's complete internal state; every scheme here saves itself.
+    type Saved: Clone + std::fmt::Debug + Serialize + DeserializeOwned;
 
     /// Number of particles the integrator carries state for.
     fn len(&self) -> usize;
@@ -195,6 +232,18 @@ pub trait Integrator: Clone {
 
     /// Drops all particles.
     fn clear(&mut self);
+
+    /// Exports the complete state (see the trait docs), between steps.
+    fn save(&self) -> Self::Saved;
+
+    /// Replaces the whole state by `saved` (as written by [`Integrator::save`] of the same
+    /// scheme, possibly decoded from bytes). The caller checks that [`Integrator::len`] then
+    /// matches its own columns.
+    ///
+    /// # Errors
+    /// [`IntegrateError::BadState`] when `saved` is inconsistent with the scheme (rotation
+    /// columns, Gear's order or scale); `self` is then unchanged.
+    fn load(&mut self, saved: Self::Saved) -> Result<(), IntegrateError>;
 
     /// First half of a step: brings `st.pos`, `st.vel` (and `st.omega`) to the point at which
     /// the forces of this step are evaluated.
@@ -316,3 +365,5 @@ mod tests {
 
 #[cfg(test)]
 mod tests_osc;
+#[cfg(test)]
+mod tests_restart;

@@ -29,12 +29,16 @@
 //! O(dt²)-accurate. After `correct`, `st.vel` holds the same estimate for the new time.
 
 use glam::DVec3;
+use serde::{Deserialize, Serialize};
 
-use crate::{Integrator, State};
+use crate::{IntegrateError, Integrator, State, check_columns};
 
 /// Position (Störmer) Verlet, (3.51) with the start-up (3.49) and velocities (3.52).
 /// Global order 2 (Verlet 1967; Allen & Tildesley 1987 §3.2.1).
-#[derive(Debug, Clone, Default)]
+///
+/// Its saved state ([`Integrator::save`]) is the integrator itself: `d` and, with rotation, the
+/// rotation-vector increments, NaN for particles that have not stepped yet.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct Stormer<const ROT: bool> {
     /// x(t) − x(t−dt), m; NaN until the particle's first step.
     disp: Vec<DVec3>,
@@ -95,6 +99,7 @@ impl<const ROT: bool> Integrator for Stormer<ROT> {
     const ROTATION: bool = ROT;
     const ORDER: u32 = 2;
     const FORCE_OFFSET: f64 = 0.0;
+    type Saved = Self;
 
     fn len(&self) -> usize {
         self.disp.len()
@@ -117,6 +122,16 @@ impl<const ROT: bool> Integrator for Stormer<ROT> {
     fn clear(&mut self) {
         self.disp.clear();
         self.dtheta.clear();
+    }
+
+    fn save(&self) -> Self {
+        self.clone()
+    }
+
+    fn load(&mut self, saved: Self) -> Result<(), IntegrateError> {
+        check_columns::<Self>("dtheta", saved.disp.len(), saved.dtheta.len())?;
+        *self = saved;
+        Ok(())
     }
 
     #[inline]

@@ -20,8 +20,9 @@
 use std::marker::PhantomData;
 
 use glam::DVec3;
+use serde::{Deserialize, Serialize};
 
-use crate::{Integrator, State};
+use crate::{IntegrateError, Integrator, State, check_columns};
 
 /// Which velocity velocity Verlet exposes at force time.
 pub trait VelocityEstimate: Copy + Default + std::fmt::Debug {
@@ -32,11 +33,11 @@ pub trait VelocityEstimate: Copy + Default + std::fmt::Debug {
 }
 
 /// Expose the half-step velocity v(t+dt/2) at force time (O(dt) lag).
-#[derive(Debug, Clone, Copy, Default)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct HalfStep;
 
 /// Expose `v(t) + a(t) dt` at force time (O(dt²)).
-#[derive(Debug, Clone, Copy, Default)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct FullStep;
 
 impl VelocityEstimate for HalfStep {
@@ -51,12 +52,16 @@ impl VelocityEstimate for FullStep {
 
 /// Velocity Verlet (Swope et al. 1982; Allen & Tildesley 1987 §3.2.1), global order 2, with the
 /// force-time velocity estimate `E`.
-#[derive(Debug, Clone, Default)]
+///
+/// Its saved state ([`Integrator::save`]) is the integrator itself: the last accelerations.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(bound = "")]
 pub struct VelocityVerlet<E: VelocityEstimate, const ROT: bool> {
     /// a(t), m/s².
     acc: Vec<DVec3>,
     /// Angular acceleration at t, rad/s² (rotation only).
     alpha: Vec<DVec3>,
+    #[serde(skip)]
     _e: PhantomData<E>,
 }
 
@@ -91,6 +96,7 @@ impl<E: VelocityEstimate, const ROT: bool> Integrator for VelocityVerlet<E, ROT>
     const NAME: &'static str = E::NAME;
     const ROTATION: bool = ROT;
     const ORDER: u32 = 2;
+    type Saved = Self;
 
     fn len(&self) -> usize {
         self.acc.len()
@@ -113,6 +119,16 @@ impl<E: VelocityEstimate, const ROT: bool> Integrator for VelocityVerlet<E, ROT>
     fn clear(&mut self) {
         self.acc.clear();
         self.alpha.clear();
+    }
+
+    fn save(&self) -> Self {
+        self.clone()
+    }
+
+    fn load(&mut self, saved: Self) -> Result<(), IntegrateError> {
+        check_columns::<Self>("alpha", saved.acc.len(), saved.alpha.len())?;
+        *self = saved;
+        Ok(())
     }
 
     #[inline]
