@@ -2,11 +2,9 @@
 //! histories and their stamps, integrator state, observers, counters — so that a restarted run
 //! reproduces the uninterrupted one bit for bit.
 //!
-//! The integrator's own columns are restored through `Integrator::push` with the last
-//! accelerations, which is exact for the velocity-Verlet schemes (their state *is* the last
-//! acceleration). Störmer and Gear keep state the engine cannot see (x(t − dt), higher
-//! derivatives) and `tamis-integrate` does not serialise it yet: checkpointing them returns
-//! [`SoftError::Checkpoint`] rather than a restart that would silently differ.
+//! The integrator's own state (velocity Verlet's last accelerations, Störmer's x(t) − x(t − dt),
+//! Gear's higher derivatives and the dt they are scaled with) is saved whole through
+//! `Integrator::save` and put back with `Integrator::load`, so every scheme restarts exactly.
 //!
 //! The neighbour search is rebuilt from the restored positions; the engine's own lists and
 //! displacement references are restored as they were, and contact sums run in partner order
@@ -15,20 +13,24 @@
 use serde::{Deserialize, Serialize};
 use tamis_contact::{ContactHistory, NormalLaw, TangentialLaw};
 use tamis_core::{Bed, DVec3, Domain, MaterialTable, Observations};
-use tamis_integrate::{Integrator, Scheme};
+use tamis_integrate::Integrator;
 
 use crate::engine::{BedEntry, PpEntry};
 use crate::{ClassLaws, Engine, RunStats, SoftConfig, SoftError};
 
-const VERSION: u32 = 1;
+/// Version 2: the integrator's saved state replaces the restart from the last accelerations.
+const VERSION: u32 = 2;
 
 #[derive(Serialize, Deserialize)]
-#[serde(bound = "H: Serialize + serde::de::DeserializeOwned")]
-struct Snapshot<H> {
+#[serde(
+    bound = "H: Serialize + serde::de::DeserializeOwned, S: Serialize + serde::de::DeserializeOwned"
+)]
+struct Snapshot<H, S> {
     version: u32,
     integrator: String,
     pp: bool,
     rotation: bool,
+    integ: S,
     cfg: SoftConfig,
     domain: Domain,
     materials: MaterialTable,
@@ -67,10 +69,6 @@ struct Snapshot<H> {
     stats: RunStats,
 }
 
-fn restorable<I: Integrator>() -> bool {
-    I::NAME == Scheme::VelocityVerletHalf.name() || I::NAME == Scheme::VelocityVerletFull.name()
-}
-
 fn ck(e: impl std::fmt::Display) -> SoftError {
     SoftError::Checkpoint(e.to_string())
 }
@@ -79,22 +77,14 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
     /// Encodes the engine state.
     ///
     /// # Errors
-    /// [`SoftError::Checkpoint`] for an integrator whose state cannot be restored exactly, or
-    /// an encoding failure.
+    /// [`SoftError::Checkpoint`] on an encoding failure.
     pub fn checkpoint(&self) -> Result<Vec<u8>, SoftError> {
-        if !restorable::<I>() {
-            return Err(SoftError::Checkpoint(format!(
-                "integrator {} keeps state that tamis-integrate does not serialise yet; use {} or {} to checkpoint",
-                I::NAME,
-                Scheme::VelocityVerletHalf.name(),
-                Scheme::VelocityVerletFull.name()
-            )));
-        }
-        let s = Snapshot::<ContactHistory<N, T>> {
+        let s = Snapshot::<ContactHistory<N, T>, I::Saved> {
             version: VERSION,
             integrator: I::NAME.into(),
             pp: PP,
             rotation: I::ROTATION,
+            integ: self.integ.save(),
             cfg: self.cfg,
             domain: self.domain,
             materials: self.materials.clone(),
@@ -136,19 +126,20 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
     }
 
     /// Rebuilds an engine from [`Engine::checkpoint`] bytes, with the same laws, a fresh
-    /// integrator of the same scheme and a neighbour-search method (the counters and timings
-    /// continue from the checkpoint).
+    /// integrator of the same scheme (its state is loaded from the checkpoint) and a
+    /// neighbour-search method (the counters and timings continue from the checkpoint).
     ///
     /// # Errors
-    /// [`SoftError::Checkpoint`] when the bytes do not decode or were written by a different
-    /// engine type (integrator, rotation, particle contacts).
+    /// [`SoftError::Checkpoint`] when the bytes do not decode, were written by a different
+    /// engine type (integrator, rotation, particle contacts), or hold an integrator state that
+    /// does not fit the particles.
     pub fn restore(
         bytes: &[u8],
         laws: ClassLaws<N, T>,
         integ: I,
         method: tamis_broadphase::Method,
     ) -> Result<Self, SoftError> {
-        let s: Snapshot<ContactHistory<N, T>> = tamis_core::decode(bytes).map_err(ck)?;
+        let s: Snapshot<ContactHistory<N, T>, I::Saved> = tamis_core::decode(bytes).map_err(ck)?;
         if s.version != VERSION
             || s.integrator != I::NAME
             || s.pp != PP
@@ -162,12 +153,6 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
                 s.version,
                 I::NAME,
                 I::ROTATION
-            )));
-        }
-        if !restorable::<I>() {
-            return Err(SoftError::Checkpoint(format!(
-                "integrator {} cannot be restored exactly",
-                I::NAME
             )));
         }
         // An empty engine of the right shape, then every field from the snapshot.
@@ -188,10 +173,14 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
             time: s.t0,
         };
         let mut e = Self::new(system, laws, integ, method, s.cfg)?;
-        e.integ.clear();
-        for i in 0..s.pos.len() {
-            let alpha = if I::ROTATION { s.alpha[i] } else { DVec3::ZERO };
-            e.integ.push(s.acc[i], alpha);
+        e.integ.load(s.integ).map_err(ck)?;
+        if e.integ.len() != s.pos.len() {
+            return Err(SoftError::Checkpoint(format!(
+                "integrator {} state holds {} particles, the checkpoint {}",
+                I::NAME,
+                e.integ.len(),
+                s.pos.len()
+            )));
         }
         e.id = s.id;
         e.pos = s.pos;
