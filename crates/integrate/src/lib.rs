@@ -14,6 +14,9 @@
 //! `tamis_core::Particles`) and lends them through [`State`]; each scheme owns the extra columns
 //! it needs (previous accelerations for Verlet, higher derivatives for Gear), and keeps them in
 //! step with the engine's columns through [`Integrator::push`] and [`Integrator::swap_remove`].
+//! For checkpoints, [`Integrator::save`] exports those columns (every scheme's saved state is the
+//! scheme itself, serde-serialisable) and [`Integrator::load`] validates and puts them back, so a
+//! restarted run continues bit for bit.
 //!
 //! **The velocity seen by the forces matters.** Between `predict` and `correct`, `state.vel`
 //! holds the scheme's estimate of the velocity at the force-evaluation time, which is what a
