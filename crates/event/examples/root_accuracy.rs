@@ -11,11 +11,10 @@
 use std::hint::black_box;
 use std::time::Instant;
 
-use rand::{RngExt, SeedableRng};
-use rand_xoshiro::Xoshiro256PlusPlus;
 use tamis_core::DVec3;
 use tamis_event::RootMethod;
 use tamis_event::predict::quartic_coefficients;
+use tamis_event::roots::cases::{PERCOLATION_SIGMA, from_roots, random_parabola_sphere};
 use tamis_event::roots::poly::{horner, two_prod, two_sum};
 
 const G: f64 = 9.81;
@@ -66,7 +65,7 @@ type Case = (String, [f64; 5], Option<f64>);
 
 fn hard_cases() -> Vec<Case> {
     let mut v = Vec::new();
-    let sigma = 0.0088; // R + r of the percolation scene (8 mm + 0.8 mm)
+    let sigma = PERCOLATION_SIGMA;
     for k in 3..=12 {
         let x = sigma + sigma * 10f64.powi(-k);
         let gap = x - sigma;
@@ -112,19 +111,6 @@ fn hard_cases() -> Vec<Case> {
         ));
     }
     v
-}
-
-fn from_roots(r: [f64; 4]) -> [f64; 5] {
-    let mut c = [1.0, 0.0, 0.0, 0.0, 0.0];
-    for (deg, &ri) in r.iter().enumerate() {
-        let mut nc = [0.0; 5];
-        for k in 0..=deg {
-            nc[k + 1] += c[k];
-            nc[k] -= ri * c[k];
-        }
-        c = nc;
-    }
-    c
 }
 
 fn suite_cases() -> Vec<(String, [f64; 5], f64)> {
@@ -178,34 +164,6 @@ fn suite_cases() -> Vec<(String, [f64; 5], f64)> {
     ]
 }
 
-fn random_cases(n: usize, seed: u64) -> Vec<[f64; 5]> {
-    let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
-    let mut out = Vec::with_capacity(n);
-    while out.len() < n {
-        let sigma = 0.0088;
-        // Positions within 3σ of the fixed centre, outside contact; speeds up to ~1.7 m/s.
-        let r = DVec3::new(
-            rng.random_range(-3.0..3.0),
-            rng.random_range(-3.0..3.0),
-            rng.random_range(-3.0..3.0),
-        ) * sigma;
-        if r.length() <= sigma {
-            continue;
-        }
-        let mut v = DVec3::new(
-            rng.random_range(-1.0..1.0),
-            rng.random_range(-1.0..1.0),
-            rng.random_range(-1.0..1.0),
-        );
-        if out.len() % 2 == 0 {
-            // Every other case aimed at the sphere (so about half the cases collide).
-            v = -r.normalize() * v.length() + 0.3 * v;
-        }
-        out.push(quartic_coefficients(r, v, GV, sigma));
-    }
-    out
-}
-
 fn ns_per_call(m: RootMethod, cases: &[[f64; 5]]) -> f64 {
     let reps = 3;
     let mut best = f64::INFINITY;
@@ -230,7 +188,10 @@ fn main() {
         .unwrap_or(100_000);
     let hard = hard_cases();
     let suite = suite_cases();
-    let random = random_cases(n, 2024);
+    let random: Vec<[f64; 5]> = random_parabola_sphere(n, 2024)
+        .iter()
+        .map(|case| case.quartic)
+        .collect();
     println!("### Hard cases (earliest contact under the overlap-and-approach rule)\n");
     print!("| case |");
     for m in RootMethod::ALL {

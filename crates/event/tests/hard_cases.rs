@@ -5,6 +5,7 @@ mod common;
 use common::*;
 use tamis_core::{Bed, DVec3, ObserverConfig, Particles, StopRule};
 use tamis_event::predict::{fixed_contact, pair_contact, quartic_coefficients};
+use tamis_event::roots::cases::from_roots;
 use tamis_event::roots::poly::horner;
 use tamis_event::{EventConfig, EventEngine, EventKindRecord, RestRule, RootMethod};
 
@@ -319,19 +320,6 @@ fn cell_face_exactly_at_the_apex_is_not_crossed() {
     let want = (4.0 + (16.0f64 + 28.0).sqrt()) / 8.0;
     assert!((t_exit - want).abs() < 1e-12, "{t_exit} vs {want}");
     assert!((kinds[0].0 - 1.0).abs() < 1e-12, "{kinds:?}");
-}
-
-fn from_roots(r: [f64; 4]) -> [f64; 5] {
-    let mut c = [1.0, 0.0, 0.0, 0.0, 0.0];
-    for (deg, &ri) in r.iter().enumerate() {
-        let mut nc = [0.0; 5];
-        for k in 0..=deg {
-            nc[k + 1] += c[k];
-            nc[k] -= ri * c[k];
-        }
-        c = nc;
-    }
-    c
 }
 
 #[test]

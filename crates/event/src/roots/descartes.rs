@@ -5,29 +5,18 @@
 
 use super::RootSet;
 use super::cubic::largest_cubic_root;
+use super::depressed::{biquadratic, depress};
 use super::quadratic::quadratic_roots;
 
 /// Real roots of `x⁴ + a x³ + b x² + c x + d` by Descartes' factorisation.
 pub fn descartes(a: f64, b: f64, c: f64, d: f64) -> RootSet {
-    let a2 = a * a;
-    let p = b - 3.0 * a2 / 8.0;
-    let q = c - a * b / 2.0 + a2 * a / 8.0;
-    let r = d - a * c / 4.0 + a2 * b / 16.0 - 3.0 * a2 * a2 / 256.0;
+    let (p, q, r) = depress(a, b, c, d);
     let shift = -a / 4.0;
     let mut out = RootSet::default();
     let u = largest_cubic_root(2.0 * p, p * p - 4.0 * r, -q * q);
     if u <= 0.0 {
         // q ≈ 0: biquadratic.
-        let (z, nz) = quadratic_roots(1.0, p, r);
-        for &zk in &z[..nz] {
-            if zk >= 0.0 {
-                let s = zk.sqrt();
-                out.push(s + shift);
-                out.push(-s + shift);
-            }
-        }
-        out.sort();
-        return out;
+        return biquadratic(p, r, shift);
     }
     let k = u.sqrt();
     let l = 0.5 * (p + u - q / k);

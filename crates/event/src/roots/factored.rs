@@ -10,15 +10,13 @@
 
 use super::RootSet;
 use super::cubic::largest_cubic_root;
+use super::depressed::depress;
 use super::poly::horner_d;
 use super::quadratic::quadratic_roots;
 
 /// Real roots of `x⁴ + a x³ + b x² + c x + d` by refined factorisation plus root polishing.
 pub fn factored(a: f64, b: f64, c: f64, d: f64) -> RootSet {
-    let a2 = a * a;
-    let p = b - 3.0 * a2 / 8.0;
-    let q = c - a * b / 2.0 + a2 * a / 8.0;
-    let r = d - a * c / 4.0 + a2 * b / 16.0 - 3.0 * a2 * a2 / 256.0;
+    let (p, q, r) = depress(a, b, c, d);
     let u = largest_cubic_root(2.0 * p, p * p - 4.0 * r, -q * q).max(0.0);
     let k = u.sqrt();
     let (l, n) = if k > 0.0 {

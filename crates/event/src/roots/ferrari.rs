@@ -5,28 +5,17 @@
 
 use super::RootSet;
 use super::cubic::largest_cubic_root;
+use super::depressed::{biquadratic, depress};
 use super::quadratic::quadratic_roots;
 
 /// Real roots of `x⁴ + a x³ + b x² + c x + d` by Ferrari's method.
 pub fn ferrari(a: f64, b: f64, c: f64, d: f64) -> RootSet {
-    let a2 = a * a;
-    let p = b - 3.0 * a2 / 8.0;
-    let q = c - a * b / 2.0 + a2 * a / 8.0;
-    let r = d - a * c / 4.0 + a2 * b / 16.0 - 3.0 * a2 * a2 / 256.0;
+    let (p, q, r) = depress(a, b, c, d);
     let shift = -a / 4.0;
     let mut out = RootSet::default();
     if q.abs() <= 1e-14 * (p.abs() + r.abs().sqrt() + 1e-300) {
         // Biquadratic: y⁴ + p y² + r = 0.
-        let (z, nz) = quadratic_roots(1.0, p, r);
-        for &zk in &z[..nz] {
-            if zk >= 0.0 {
-                let s = zk.sqrt();
-                out.push(s + shift);
-                out.push(-s + shift);
-            }
-        }
-        out.sort();
-        return out;
+        return biquadratic(p, r, shift);
     }
     // Resolvent 8m³ + 8p m² + (2p² − 8r) m − q² = 0, monic: m³ + p m² + (p²/4 − r) m − q²/8.
     let m = largest_cubic_root(p, p * p / 4.0 - r, -q * q / 8.0);

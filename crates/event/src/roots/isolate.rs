@@ -218,21 +218,8 @@ pub fn earliest_approach_within(c: &[f64], horizon: f64) -> Option<f64> {
 
 #[cfg(test)]
 mod tests {
+    use super::super::cases::from_roots;
     use super::*;
-
-    fn from_roots(r: [f64; 4]) -> [f64; 5] {
-        // (x−r0)(x−r1)(x−r2)(x−r3)
-        let mut c = [1.0, 0.0, 0.0, 0.0, 0.0];
-        for (deg, &ri) in r.iter().enumerate() {
-            let mut nc = [0.0; 5];
-            for k in 0..=deg {
-                nc[k + 1] += c[k];
-                nc[k] -= ri * c[k];
-            }
-            c = nc;
-        }
-        c
-    }
 
     #[test]
     fn four_distinct_roots() {

@@ -6,9 +6,12 @@
 //! [Neumark](neumark) and a [refined factorisation](factored) after Orellana & De Michele's
 //! Algorithm 1010 — are selectable so accuracy and cost can be compared
 //! (`docs/accuracy/event.md`). Whatever the method, contact times go through the same
-//! overlap-and-approach rule ([`earliest_approach`]).
+//! overlap-and-approach rule ([`earliest_approach`]). [`cases`] builds the quartics the tests,
+//! the `roots` bench and the `root_accuracy` example share.
 
+pub mod cases;
 pub mod cubic;
+mod depressed;
 pub mod descartes;
 pub mod factored;
 pub mod ferrari;
@@ -144,20 +147,8 @@ pub fn earliest_from_roots(c: &[f64; 5], roots: &[f64]) -> Option<f64> {
 
 #[cfg(test)]
 mod tests {
+    use super::cases::from_roots;
     use super::*;
-
-    fn from_roots(r: [f64; 4]) -> [f64; 5] {
-        let mut c = [1.0, 0.0, 0.0, 0.0, 0.0];
-        for (deg, &ri) in r.iter().enumerate() {
-            let mut nc = [0.0; 5];
-            for k in 0..=deg {
-                nc[k + 1] += c[k];
-                nc[k] -= ri * c[k];
-            }
-            c = nc;
-        }
-        c
-    }
 
     #[test]
     fn every_method_solves_a_well_conditioned_quartic() {
