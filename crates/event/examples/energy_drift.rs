@@ -3,12 +3,8 @@
 //!
 //! `cargo run --release -p tamis-event --example energy_drift -- [events] [particles]`
 
-use rand::{RngExt, SeedableRng};
-use rand_xoshiro::Xoshiro256PlusPlus;
-use tamis_core::{
-    Bed, DVec3, Domain, Material, MaterialTable, ObserverConfig, PairProps, Particles, StopRule,
-    System,
-};
+use tamis_core::{ObserverConfig, StopRule};
+use tamis_event::scenes::RandomBox;
 use tamis_event::{EventConfig, EventEngine, Plane};
 
 fn main() {
@@ -20,59 +16,22 @@ fn main() {
         .nth(2)
         .and_then(|s| s.parse().ok())
         .unwrap_or(1000);
-    let mut rng = Xoshiro256PlusPlus::seed_from_u64(11);
-    let l = 0.04;
-    let big = 0.004;
-    let r = 5e-4;
-    let mut placed: Vec<(DVec3, f64)> = Vec::new();
-    let fits = |p: DVec3, rad: f64, placed: &[(DVec3, f64)]| {
-        placed.iter().all(|(q, rq)| {
-            let mut d = p - *q;
-            d.x -= l * (d.x / l).round();
-            d.y -= l * (d.y / l).round();
-            d.length() > (rad + rq) * 1.01
-        })
-    };
-    let mut bed = Bed::new();
-    while bed.len() < 12 {
-        let p = DVec3::new(
-            rng.random_range(0.0..l),
-            rng.random_range(0.0..l),
-            rng.random_range(0.005..0.02),
-        );
-        if fits(p, big, &placed) {
-            bed.push(p, big, 1);
-            placed.push((p, big));
-        }
+    let sys = RandomBox {
+        seed: 11,
+        side: 0.04,
+        height: 0.06,
+        grains: 12,
+        grain_radius: 0.004,
+        grain_z: 0.005..0.02,
+        particles: n,
+        radius: 5e-4,
+        particle_z: 0.002..0.04,
+        speed: 0.5,
+        restitution_pp: 1.0,
+        restitution_pg: 1.0,
     }
-    let steel = Material::steel();
-    let mut parts = Particles::new(false);
-    while parts.len() < n {
-        let p = DVec3::new(
-            rng.random_range(0.0..l),
-            rng.random_range(0.0..l),
-            rng.random_range(0.002..0.04),
-        );
-        if fits(p, r, &placed) {
-            let v = DVec3::new(
-                rng.random_range(-0.5..0.5),
-                rng.random_range(-0.5..0.5),
-                rng.random_range(-0.5..0.5),
-            );
-            let id = parts.len() as u32;
-            parts.push(id, p, v, r, steel.sphere_mass(r), 0);
-            placed.push((p, r));
-        }
-    }
-    let materials =
-        MaterialTable::new(vec![steel, Material::glass()], PairProps::smooth(1.0)).unwrap();
-    let sys = System {
-        domain: Domain::laterally_periodic(l, l, 0.06).unwrap(),
-        materials,
-        bed,
-        particles: parts,
-        time: 0.0,
-    };
+    .system()
+    .unwrap();
     let cfg = EventConfig {
         t_c: 0.0,
         rest: None,
@@ -94,17 +53,7 @@ fn main() {
         ..StopRule::default()
     };
     let mut eng = EventEngine::new(sys, cfg, observe, stop).unwrap();
-    let energy = |eng: &EventEngine| -> f64 {
-        let t = eng.time();
-        (0..eng.len())
-            .map(|i| {
-                let (p, v) = eng.state_at(i, t);
-                let (_, m) = eng.radius_mass(i);
-                m * (0.5 * v.length_squared() + 9.81 * p.z)
-            })
-            .sum()
-    };
-    let e0 = energy(&eng);
+    let e0 = eng.mechanical_energy();
     let mut prev = e0;
     let mut worst: f64 = 0.0;
     let check_every = 1u64.max(events / 100_000);
@@ -113,12 +62,12 @@ fn main() {
         let Some(_) = eng.step().unwrap() else { break };
         k += 1;
         if k.is_multiple_of(check_every) {
-            let e = energy(&eng);
+            let e = eng.mechanical_energy();
             worst = worst.max(((e - prev) / e0).abs() / check_every as f64);
             prev = e;
         }
     }
-    let e1 = energy(&eng);
+    let e1 = eng.mechanical_energy();
     let mix = eng.event_mix();
     println!(
         "{k} events ({} collisions), {n} particles, simulated {:.3} s: total relative drift {:.2e}, \

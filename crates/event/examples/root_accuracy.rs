@@ -181,6 +181,16 @@ fn ns_per_call(m: RootMethod, cases: &[[f64; 5]]) -> f64 {
     best
 }
 
+/// The header row of a table with one column per root method.
+fn print_method_header() {
+    print!("| case |");
+    for m in RootMethod::ALL {
+        print!(" {} |", m.name());
+    }
+    println!();
+    println!("|---|{}", "---|".repeat(RootMethod::ALL.len()));
+}
+
 fn main() {
     let n: usize = std::env::args()
         .nth(1)
@@ -193,12 +203,7 @@ fn main() {
         .map(|case| case.quartic)
         .collect();
     println!("### Hard cases (earliest contact under the overlap-and-approach rule)\n");
-    print!("| case |");
-    for m in RootMethod::ALL {
-        print!(" {} |", m.name());
-    }
-    println!();
-    println!("|---|{}", "---|".repeat(RootMethod::ALL.len()));
+    print_method_header();
     let mut worst_hard = [0.0f64; 5];
     let mut miss_hard = [0usize; 5];
     for (name, c, want) in &hard {
@@ -226,12 +231,7 @@ fn main() {
         println!();
     }
     println!("\n### Quartic suite (smallest positive real root, relative error)\n");
-    print!("| case |");
-    for m in RootMethod::ALL {
-        print!(" {} |", m.name());
-    }
-    println!();
-    println!("|---|{}", "---|".repeat(RootMethod::ALL.len()));
+    print_method_header();
     for (name, c, want) in &suite {
         print!("| {name} |");
         for m in RootMethod::ALL {

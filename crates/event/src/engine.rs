@@ -488,6 +488,22 @@ impl EventEngine {
         (self.radius[i], self.mass[i])
     }
 
+    /// Mechanical energy of the particles at the current time, J: ½ m v² + m g z, plus the
+    /// rotational ½ I ω² = (1/5) m r² ω² (zero without rotation), with z measured from the
+    /// domain's floor z = 0. Conserved to rounding by elastic smooth collisions without TC
+    /// (checked per event by the property tests and over 1e6 events by `energy_drift`).
+    pub fn mechanical_energy(&self) -> f64 {
+        let t = self.now;
+        (0..self.len())
+            .map(|i| {
+                let (p, v) = self.state_at(i, t);
+                let (r, m) = self.radius_mass(i);
+                m * (0.5 * v.length_squared() + self.g * p.z)
+                    + 0.2 * m * r * r * self.omega[i].length_squared()
+            })
+            .sum()
+    }
+
     /// Separation vector between particles used by the pair rule (unwrapped, or minimum image
     /// with `periodic_pairs`).
     #[inline]
@@ -881,15 +897,11 @@ impl EventEngine {
                 && self.state[j] == State::Active
                 && let Some(tau) = self.predict_pair(j, i)
             {
-                self.cal.push(Event {
-                    time: self.now + tau,
-                    i: j as u32,
-                    ci: self.counter[j],
-                    kind: EventKind::Pair {
-                        j: i as u32,
-                        cj: self.counter[i],
-                    },
-                });
+                let kind = EventKind::Pair {
+                    j: i as u32,
+                    cj: self.counter[i],
+                };
+                self.push_event(j, tau, kind);
             }
         }
     }
@@ -903,21 +915,11 @@ impl EventEngine {
         self.push_grain(i, horizon);
         let h = self.pos[i].z - self.radius[i] - self.observe.exit_floor_z;
         let tau = fall_time(h, self.vel[i].z, self.g);
-        self.cal.push(Event {
-            time: self.now + tau,
-            i: i as u32,
-            ci: self.counter[i],
-            kind: EventKind::Exit,
-        });
+        self.push_event(i, tau, EventKind::Exit);
         if let Some(pl) = self.cfg.plane {
             let h = self.pos[i].z - self.radius[i] - pl.z;
             let tau = plane_contact(h, self.vel[i].z, self.g);
-            self.cal.push(Event {
-                time: self.now + tau,
-                i: i as u32,
-                ci: self.counter[i],
-                kind: EventKind::Plane,
-            });
+            self.push_event(i, tau, EventKind::Plane);
         }
     }
 
@@ -1025,15 +1027,11 @@ impl EventEngine {
             }
         });
         for &(j, tau) in found[..m].iter().chain(overflow.iter()) {
-            self.cal.push(Event {
-                time: self.now + tau,
-                i: i as u32,
-                ci: self.counter[i],
-                kind: EventKind::Pair {
-                    j,
-                    cj: self.counter[j as usize],
-                },
-            });
+            let kind = EventKind::Pair {
+                j,
+                cj: self.counter[j as usize],
+            };
+            self.push_event(i, tau, kind);
         }
     }
 
@@ -1067,13 +1065,20 @@ impl EventEngine {
             }
         }
         if let Some((tau, k)) = best {
-            self.cal.push(Event {
-                time: self.now + tau,
-                i: i as u32,
-                ci: self.counter[i],
-                kind: EventKind::Grain { k },
-            });
+            self.push_event(i, tau, EventKind::Grain { k });
         }
+    }
+
+    /// Schedules an event of particle `i` after `delay`, stamped with its collision counter
+    /// (a later re-prediction of `i` makes it stale).
+    #[inline]
+    fn push_event(&mut self, i: usize, delay: f64, kind: EventKind) {
+        self.cal.push(Event {
+            time: self.now + delay,
+            i: i as u32,
+            ci: self.counter[i],
+            kind,
+        });
     }
 
     /// Schedules the next cell crossing of `i` and returns its delay (∞ if none).
@@ -1081,15 +1086,11 @@ impl EventEngine {
         let cell = self.cells.cell_of_sphere(i as u32);
         match self.grid.exit(cell, self.pos[i], self.vel[i], self.accel) {
             Some(x) => {
-                self.cal.push(Event {
-                    time: self.now + x.t,
-                    i: i as u32,
-                    ci: self.counter[i],
-                    kind: EventKind::Cell {
-                        axis: x.axis as u8,
-                        dir: if x.positive { 1 } else { -1 },
-                    },
-                });
+                let kind = EventKind::Cell {
+                    axis: x.axis as u8,
+                    dir: if x.positive { 1 } else { -1 },
+                };
+                self.push_event(i, x.t, kind);
                 x.t
             }
             None => f64::INFINITY,

@@ -12,7 +12,8 @@
 //! - cells, O(1) moves, bed lists and crossing times come from `tamis-broadphase`
 //!   (`Grid`, `DoubleLinkCells`, `BedIndex`, `Grid::exit`);
 //! - [`engine`]: [`EventEngine`], with the TC model (3.17), a rest rule, stall detection and
-//!   the shared observers of `tamis_core::observe`.
+//!   the shared observers of `tamis_core::observe`;
+//! - [`scenes`]: seeded random closed boxes for invariant tests and the `energy_drift` example.
 //!
 //! ```no_run
 //! # fn demo(system: tamis_core::System) -> Result<(), tamis_event::EventError> {
@@ -36,6 +37,7 @@ pub mod error;
 pub mod operator;
 pub mod predict;
 pub mod roots;
+pub mod scenes;
 
 pub use config::{EventConfig, Plane, RestRule, StallRule, TcPairRule};
 pub use engine::{EventEngine, EventKindRecord, EventMix, EventOutcome, EventRecord};

@@ -3,7 +3,7 @@
 mod common;
 
 use common::*;
-use tamis_core::{Bed, DVec3, ObserverConfig, Particles, StopRule};
+use tamis_core::{Bed, DVec3, Particles, StopRule};
 use tamis_event::{EventConfig, EventEngine, EventError, EventKindRecord, Plane, RestRule};
 
 const G: f64 = 9.81;
@@ -39,11 +39,7 @@ fn engine(on_sphere: bool, e: f64, t_c: f64, rest: bool, time_cap: f64) -> Event
         R,
     );
     let sys = system(0.1, 0.2, materials(0.99, e), bed, parts);
-    let observe = ObserverConfig {
-        sample_interval: f64::INFINITY,
-        passage_z: None,
-        exit_floor_z: 0.0,
-    };
+    let observe = exits_below(0.0);
     let stop = StopRule {
         time_cap,
         rest_speed: 1e-3,

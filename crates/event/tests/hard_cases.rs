@@ -162,15 +162,8 @@ fn two_particle_engine(gap_rel: f64, approaching: bool) -> EventEngine {
         r,
     );
     let sys = system(0.1, 0.2, materials(0.9, 0.9), Bed::new(), parts);
-    let observe = ObserverConfig {
-        sample_interval: f64::INFINITY,
-        passage_z: None,
-        exit_floor_z: 0.0,
-    };
-    let stop = StopRule {
-        time_cap: 0.02,
-        ..StopRule::default()
-    };
+    let observe = exits_below(0.0);
+    let stop = stop_at(0.02);
     EventEngine::new(sys, EventConfig::default(), observe, stop).unwrap()
 }
 
@@ -240,11 +233,7 @@ fn throat(r_over_big: f64) -> (EventEngine, f64) {
         r,
     );
     let sys = system(l, 0.08, materials(0.9, 0.5), bed, parts);
-    let observe = ObserverConfig {
-        sample_interval: f64::INFINITY,
-        passage_z: None,
-        exit_floor_z: 0.0,
-    };
+    let observe = exits_below(0.0);
     let stop = StopRule {
         time_cap: 5.0,
         rest_speed: 1e-3,
@@ -299,11 +288,7 @@ fn cell_face_exactly_at_the_apex_is_not_crossed() {
         cell_size: Some(0.999_999_99),
         ..EventConfig::default()
     };
-    let observe = ObserverConfig {
-        sample_interval: f64::INFINITY,
-        passage_z: None,
-        exit_floor_z: 0.0,
-    };
+    let observe = exits_below(0.0);
     let mut eng = EventEngine::new(sys, cfg, observe, StopRule::default()).unwrap();
     let mut kinds = Vec::new();
     while let Some(r) = eng.step().unwrap() {

@@ -3,7 +3,7 @@
 mod common;
 
 use common::*;
-use tamis_core::{Bed, DVec3, MaterialTable, ObserverConfig, PairProps, Particles, StopRule};
+use tamis_core::{Bed, DVec3, MaterialTable, PairProps, Particles, StopRule};
 use tamis_event::{EventConfig, EventEngine, EventKindRecord};
 
 fn across_boundary(periodic_pairs: bool) -> u64 {
@@ -29,15 +29,8 @@ fn across_boundary(periodic_pairs: bool) -> u64 {
         periodic_pairs,
         ..EventConfig::default()
     };
-    let observe = ObserverConfig {
-        sample_interval: f64::INFINITY,
-        passage_z: None,
-        exit_floor_z: 0.0,
-    };
-    let stop = StopRule {
-        time_cap: 0.02,
-        ..StopRule::default()
-    };
+    let observe = exits_below(0.0);
+    let stop = stop_at(0.02);
     let mut eng = EventEngine::new(sys, cfg, observe, stop).unwrap();
     eng.run().unwrap().event_mix.particle_particle
 }
@@ -83,11 +76,7 @@ fn rough_oblique_collision_spins_both_particles() {
         rotation: true,
         ..EventConfig::default()
     };
-    let observe = ObserverConfig {
-        sample_interval: f64::INFINITY,
-        passage_z: None,
-        exit_floor_z: 0.0,
-    };
+    let observe = exits_below(0.0);
     let mut eng = EventEngine::new(sys, cfg, observe, StopRule::default()).unwrap();
     let (m0, m1) = (eng.radius_mass(0).1, eng.radius_mass(1).1);
     loop {

@@ -7,11 +7,10 @@ use parry3d_f64::math::Pose;
 use parry3d_f64::query::{ShapeCastOptions, cast_shapes, distance};
 use parry3d_f64::shape::Ball;
 use proptest::prelude::*;
-use rand::{RngExt, SeedableRng};
-use rand_xoshiro::Xoshiro256PlusPlus;
-use tamis_core::{Bed, DVec3, ObserverConfig, Particles, StopRule};
+use tamis_core::DVec3;
 use tamis_event::operator::{Restitution, Side, collide_fixed, collide_pair};
 use tamis_event::predict::{fixed_contact, flight, pair_contact};
+use tamis_event::scenes::RandomBox;
 use tamis_event::{EventConfig, EventEngine, EventKindRecord, Plane, RootMethod};
 
 const GV: DVec3 = DVec3::new(0.0, 0.0, -9.81);
@@ -154,50 +153,22 @@ fn random_scene_with(
     rest: Option<tamis_event::RestRule>,
     periodic_pairs: bool,
 ) -> EventEngine {
-    let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
-    let l = 0.02;
-    let big = 0.003;
-    let r = 5e-4;
-    let mut bed = Bed::new();
-    let mut placed: Vec<(DVec3, f64)> = Vec::new();
-    let fits = |p: DVec3, rad: f64, placed: &[(DVec3, f64)]| {
-        placed.iter().all(|(q, rq)| {
-            let mut d = p - *q;
-            d.x -= l * (d.x / l).round();
-            d.y -= l * (d.y / l).round();
-            d.length() > (rad + rq) * 1.01
-        })
-    };
-    while bed.len() < 4 {
-        let p = DVec3::new(
-            rng.random_range(0.0..l),
-            rng.random_range(0.0..l),
-            rng.random_range(0.004..0.012),
-        );
-        if fits(p, big, &placed) {
-            bed.push(p, big, 1);
-            placed.push((p, big));
-        }
+    let sys = RandomBox {
+        seed,
+        side: 0.02,
+        height: 0.04,
+        grains: 4,
+        grain_radius: 0.003,
+        grain_z: 0.004..0.012,
+        particles: n,
+        radius: 5e-4,
+        particle_z: 0.002..0.03,
+        speed: 0.5,
+        restitution_pp: e_pp,
+        restitution_pg: e_pg,
     }
-    let mut parts = Particles::new(false);
-    while parts.len() < n {
-        let p = DVec3::new(
-            rng.random_range(0.0..l),
-            rng.random_range(0.0..l),
-            rng.random_range(0.002..0.03),
-        );
-        if fits(p, r, &placed) {
-            let v = DVec3::new(
-                rng.random_range(-0.5..0.5),
-                rng.random_range(-0.5..0.5),
-                rng.random_range(-0.5..0.5),
-            );
-            let id = parts.len() as u32;
-            particle(&mut parts, id, p, v, r);
-            placed.push((p, r));
-        }
-    }
-    let sys = system(l, 0.04, materials(e_pp, e_pg), bed, parts);
+    .system()
+    .unwrap();
     let cfg = EventConfig {
         t_c,
         rest,
@@ -208,27 +179,7 @@ fn random_scene_with(
         }),
         ..EventConfig::default()
     };
-    let observe = ObserverConfig {
-        sample_interval: f64::INFINITY,
-        passage_z: None,
-        exit_floor_z: -1.0,
-    };
-    let stop = StopRule {
-        time_cap: 100.0,
-        ..StopRule::default()
-    };
-    EventEngine::new(sys, cfg, observe, stop).unwrap()
-}
-
-fn energy(eng: &EventEngine) -> f64 {
-    let t = eng.time();
-    (0..eng.len())
-        .map(|i| {
-            let (p, v) = eng.state_at(i, t);
-            let (_, m) = eng.radius_mass(i);
-            m * (0.5 * v.length_squared() + 9.81 * p.z)
-        })
-        .sum()
+    EventEngine::new(sys, cfg, exits_below(-1.0), stop_at(100.0)).unwrap()
 }
 
 fn max_overlap(eng: &EventEngine) -> f64 {
@@ -259,13 +210,13 @@ fn max_overlap(eng: &EventEngine) -> f64 {
 fn elastic_scenes_conserve_energy_and_never_overlap() {
     for seed in 0..4 {
         let mut eng = random_scene(seed, 12);
-        let mut e_prev = energy(&eng);
+        let mut e_prev = eng.mechanical_energy();
         let e0 = e_prev;
         let mut worst_drift: f64 = 0.0;
         let mut collisions = 0;
         for _ in 0..10_000 {
             let rec = eng.step().unwrap().unwrap();
-            let e = energy(&eng);
+            let e = eng.mechanical_energy();
             worst_drift = worst_drift.max(((e - e_prev) / e0).abs());
             e_prev = e;
             if rec.approach_speed > 0.0 {

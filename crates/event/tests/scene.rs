@@ -4,7 +4,7 @@
 mod common;
 
 use common::*;
-use tamis_core::{Domain, Material, ObserverConfig, StopRule, System};
+use tamis_core::{Domain, Material, ObserverConfig, System};
 use tamis_event::{EventConfig, EventEngine};
 use tamis_packing::blob::bottom_above_bed;
 use tamis_packing::{BlobParams, PowellParams, blob, generate};
@@ -34,10 +34,7 @@ fn small_powell_bed_percolation_accounts_for_everyone() {
         passage_z: Some(top - big_d),
         exit_floor_z: 0.0,
     };
-    let stop = StopRule {
-        time_cap: 20.0,
-        ..StopRule::default()
-    };
+    let stop = stop_at(20.0);
     let mut eng = EventEngine::new(system, EventConfig::default(), observe, stop).unwrap();
     let (bed_pos, bed_r) = eng.bed();
     let (bed_pos, bed_r) = (bed_pos.to_vec(), bed_r.to_vec());

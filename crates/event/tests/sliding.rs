@@ -6,7 +6,7 @@
 mod common;
 
 use common::*;
-use tamis_core::{Bed, DVec3, ObserverConfig, Particles, StopRule};
+use tamis_core::{Bed, DVec3, Particles};
 use tamis_event::{EventConfig, EventEngine, EventKindRecord};
 
 fn sliding_scene(e_pg: f64) -> EventEngine {
@@ -23,15 +23,8 @@ fn sliding_scene(e_pg: f64) -> EventEngine {
     let t = DVec3::new(th.cos(), 0.0, -th.sin());
     particle(&mut parts, 0, c + n * sigma, t * 0.05, small);
     let sys = system(0.04, 0.1, materials(0.99, e_pg), bed, parts);
-    let observe = ObserverConfig {
-        sample_interval: f64::INFINITY,
-        passage_z: None,
-        exit_floor_z: 0.0,
-    };
-    let stop = StopRule {
-        time_cap: 2.0,
-        ..StopRule::default()
-    };
+    let observe = exits_below(0.0);
+    let stop = stop_at(2.0);
     EventEngine::new(sys, EventConfig::default(), observe, stop).unwrap()
 }
 

@@ -1,7 +1,10 @@
 //! Scene builders shared by the integration tests.
 #![allow(dead_code)]
 
-use tamis_core::{Bed, DVec3, Domain, Material, MaterialTable, PairProps, Particles, System};
+use tamis_core::{
+    Bed, DVec3, Domain, Material, MaterialTable, ObserverConfig, PairProps, Particles, StopRule,
+    System,
+};
 
 /// Material 0 = particles, 1 = bed/plane. e_pp for 0–0, e_pg for 0–1.
 pub fn materials(e_pp: f64, e_pg: f64) -> MaterialTable {
@@ -27,4 +30,21 @@ pub fn system(lx: f64, lz: f64, mats: MaterialTable, bed: Bed, parts: Particles)
 pub fn particle(parts: &mut Particles, id: u32, pos: DVec3, vel: DVec3, r: f64) {
     let m = Material::steel().sphere_mass(r);
     parts.push(id, pos, vel, r, m, 0);
+}
+
+/// Observers that record exits below `exit_floor_z` (m) only: no samples, no passage plane.
+pub fn exits_below(exit_floor_z: f64) -> ObserverConfig {
+    ObserverConfig {
+        sample_interval: f64::INFINITY,
+        passage_z: None,
+        exit_floor_z,
+    }
+}
+
+/// The default stop rule with a time cap, s.
+pub fn stop_at(time_cap: f64) -> StopRule {
+    StopRule {
+        time_cap,
+        ..StopRule::default()
+    }
 }
