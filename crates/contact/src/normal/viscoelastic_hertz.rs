@@ -1,8 +1,7 @@
 //! Viscoelastic Hertz normal law, thesis (3.22) (Brilliantov, Spahn, Hertzsch & Pöschel 1996).
 
-use crate::derive;
 use crate::error::{ContactError, non_negative, positive};
-use crate::{Effective, NormalLaw};
+use crate::{Effective, Hertz, NormalLaw};
 
 /// Viscoelastic Hertz law for spheres of one material (3.22):
 /// F_n = k_n √R_eff (δ^{3/2} + ζ √δ dδ/dt), with k_n = 2E/(3(1 − ν²)) (Pa; equal to the Hertz
@@ -29,6 +28,12 @@ impl<const NO_ATTRACTION: bool> ViscoelasticHertz<NO_ATTRACTION> {
         non_negative("viscoelastic Hertz dissipative constant zeta (s)", zeta)?;
         Ok(Self { k_n, zeta })
     }
+
+    /// The elastic part alone, (3.21) with the same k_n.
+    #[inline]
+    fn elastic(&self) -> Hertz {
+        Hertz { k_n: self.k_n }
+    }
 }
 
 impl<const NO_ATTRACTION: bool> NormalLaw for ViscoelasticHertz<NO_ATTRACTION> {
@@ -47,15 +52,15 @@ impl<const NO_ATTRACTION: bool> NormalLaw for ViscoelasticHertz<NO_ATTRACTION> {
         if NO_ATTRACTION { f.max(0.0) } else { f }
     }
 
-    /// Elastic part only, (2/5) k_n √R_eff δ^{5/2}, J.
+    /// Elastic part only: the [`Hertz`] energy (2/5) k_n √R_eff δ^{5/2}, J.
     #[inline]
-    fn elastic_energy(&self, overlap: f64, eff: &Effective, _h: &()) -> f64 {
-        0.4 * self.k_n * (eff.radius * overlap).sqrt() * overlap * overlap
+    fn elastic_energy(&self, overlap: f64, eff: &Effective, h: &()) -> f64 {
+        self.elastic().elastic_energy(overlap, eff, h)
     }
 
-    /// The elastic Hertz time [`derive::hertz_contact_time`] (an upper bound with damping).
+    /// The elastic Hertz time [`crate::derive::hertz_contact_time`] (an upper bound with damping).
     fn contact_time(&self, eff: &Effective, impact_speed: f64) -> f64 {
-        derive::hertz_contact_time(self.k_n, eff.mass, eff.radius, impact_speed)
+        self.elastic().contact_time(eff, impact_speed)
     }
 }
 

@@ -1,7 +1,6 @@
 //! Coulomb sliding friction, thesis (3.36) (Coulomb 1781).
 
 use crate::error::{ContactError, non_negative, positive};
-use crate::{Effective, TangentialLaw};
 use tamis_core::DVec3;
 
 /// Coulomb friction F_t = −μ F_n t (3.36), t = V^t/|V^t| (3.19).
@@ -28,25 +27,13 @@ impl Coulomb {
         positive("Coulomb regularisation speed v_reg (m/s)", v_reg)?;
         Ok(Self { mu, v_reg })
     }
-}
 
-impl TangentialLaw for Coulomb {
-    type History = ();
-    const HAS_HISTORY: bool = false;
-    const NAME: &'static str = "coulomb";
-    const NEEDS_ROTATION: bool = true;
-
+    /// F_t on i for normal force `f_n` (N) and tangential velocity `v_t` (m/s).
     #[inline]
-    fn force(
-        &self,
-        f_n: f64,
-        v_t: DVec3,
-        _n: DVec3,
-        _dt: f64,
-        _e: &Effective,
-        _h: &mut (),
-    ) -> DVec3 {
+    fn slip_force(&self, f_n: f64, v_t: DVec3) -> DVec3 {
         let speed = v_t.length().max(self.v_reg);
         v_t * (-self.mu * f_n.abs() / speed)
     }
 }
+
+history_free_law!(Coulomb, "coulomb");

@@ -2,7 +2,6 @@
 //! (Haff & Werner 1986, Powder Technol. 48:239).
 
 use crate::error::{ContactError, non_negative};
-use crate::{Effective, TangentialLaw};
 use tamis_core::DVec3;
 
 /// Haff–Werner law F_t = −min(ν_t |V^t|, μ F_n) t (3.38), the viscous law F_t = −ν_t V^t
@@ -26,24 +25,12 @@ impl HaffWerner {
         non_negative("Haff-Werner friction coefficient mu", mu)?;
         Ok(Self { nu_t, mu })
     }
-}
 
-impl TangentialLaw for HaffWerner {
-    type History = ();
-    const HAS_HISTORY: bool = false;
-    const NAME: &'static str = "haff_werner";
-    const NEEDS_ROTATION: bool = true;
-
+    /// F_t on i for normal force `f_n` (N) and tangential velocity `v_t` (m/s).
     #[inline]
-    fn force(
-        &self,
-        f_n: f64,
-        v_t: DVec3,
-        _n: DVec3,
-        _dt: f64,
-        _e: &Effective,
-        _h: &mut (),
-    ) -> DVec3 {
+    fn slip_force(&self, f_n: f64, v_t: DVec3) -> DVec3 {
         super::cap_force(-self.nu_t * v_t, self.mu * f_n.abs())
     }
 }
+
+history_free_law!(HaffWerner, "haff_werner");

@@ -2,6 +2,33 @@
 //! one file each. Every law keeps |F_t| ≤ μ |F_n| (the norm of (3.36)–(3.40), so an
 //! attractive LSD force (3.27) still bounds friction by its magnitude).
 
+/// Implements [`TangentialLaw`](crate::TangentialLaw) for a history-free law that needs
+/// rotation, from its inherent `slip_force(&self, f_n, v_t) -> DVec3` (the force on i for the
+/// normal force `f_n`, N, and the tangential velocity `v_t`, m/s).
+macro_rules! history_free_law {
+    ($law:ty, $name:literal) => {
+        impl $crate::TangentialLaw for $law {
+            type History = ();
+            const HAS_HISTORY: bool = false;
+            const NAME: &'static str = $name;
+            const NEEDS_ROTATION: bool = true;
+
+            #[inline]
+            fn force(
+                &self,
+                f_n: f64,
+                v_t: DVec3,
+                _n: DVec3,
+                _dt: f64,
+                _e: &$crate::Effective,
+                _h: &mut (),
+            ) -> DVec3 {
+                self.slip_force(f_n, v_t)
+            }
+        }
+    };
+}
+
 mod coulomb;
 mod cundall_strack;
 mod frictionless;
