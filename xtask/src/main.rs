@@ -17,6 +17,8 @@ fn main() {
         "accuracy" => accuracy::run(rest),
         "validate" => validate::run(rest),
         "peers" => peers::run(rest),
+        // Hidden: one tamis run in its own process, for `peers` (RSS isolation).
+        "peers-child" => peers::child(rest),
         _ => Err(format!(
             "unknown command {cmd:?}; commands: accuracy, validate, peers"
         )),
