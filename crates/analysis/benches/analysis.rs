@@ -81,31 +81,15 @@ fn rose(c: &mut Criterion) {
     let (bx, by) = pts(50_000);
     let opts = MixingOptions::default();
     report_cpu("rose_index_100k", 200, || {
-        let a = Species {
-            x: &ax,
-            y: &ay,
-            particle_mass: 1.0,
-        };
-        let b = Species {
-            x: &bx,
-            y: &by,
-            particle_mass: 1.0,
-        };
+        let a = Species::new(&ax, &ay, 1.0);
+        let b = Species::new(&bx, &by, 1.0);
         black_box(rose_index(a, b, &opts).unwrap());
     });
     c.bench_function("rose_index_100k", |b| {
         b.iter(|| {
             rose_index(
-                Species {
-                    x: black_box(&ax),
-                    y: &ay,
-                    particle_mass: 1.0,
-                },
-                Species {
-                    x: black_box(&bx),
-                    y: &by,
-                    particle_mass: 1.0,
-                },
+                Species::new(black_box(&ax), &ay, 1.0),
+                Species::new(black_box(&bx), &by, 1.0),
                 &opts,
             )
         })

@@ -138,6 +138,21 @@ pub(crate) fn check_same_len(what: &'static str, a: usize, b: usize) -> Result<(
     }
 }
 
+/// The range `(min, max)` of the (finite) times `t`, or [`AnalysisError::Degenerate`] for
+/// `what` when every time is the same.
+pub(crate) fn time_span(what: &'static str, t: &[f64]) -> Result<(f64, f64), AnalysisError> {
+    let lo = t.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = t.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    if hi > lo {
+        Ok((lo, hi))
+    } else {
+        Err(AnalysisError::Degenerate {
+            what,
+            detail: format!("all {} times are equal ({lo} s)", t.len()),
+        })
+    }
+}
+
 /// Checks there are at least `need` points.
 pub(crate) fn check_len(what: &'static str, got: usize, need: usize) -> Result<(), AnalysisError> {
     if got == 0 {

@@ -33,6 +33,17 @@ pub struct Species<'a> {
     pub particle_mass: f64,
 }
 
+impl<'a> Species<'a> {
+    /// A species from its positions (m) and the mass of one particle (kg); checked when used.
+    pub const fn new(x: &'a [f64], y: &'a [f64], particle_mass: f64) -> Self {
+        Self {
+            x,
+            y,
+            particle_mass,
+        }
+    }
+}
+
 /// How many equal-mass samples.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub enum Sampling {

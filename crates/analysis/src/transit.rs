@@ -5,7 +5,7 @@
 use serde::{Deserialize, Serialize};
 use tamis_core::{ExitRecord, MomentSample, PassageRecord};
 
-use crate::error::{AnalysisError, check_len, check_same_len, check_times};
+use crate::error::{AnalysisError, check_len, check_same_len, check_times, time_span};
 use crate::levenberg_marquardt::{LmOptions, Model, Termination, Transform, minimise};
 use crate::stats::{Estimate, Summary, fit_line_robust};
 use crate::window::{LinearWindow, WindowOptions, find_linear_window};
@@ -136,14 +136,7 @@ pub fn time_distribution(times: &[f64], bins: usize) -> Result<Histogram, Analys
             bound: "[1, 10⁶]",
         });
     }
-    let lo = times.iter().copied().fold(f64::INFINITY, f64::min);
-    let hi = times.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    if !(hi > lo) {
-        return Err(AnalysisError::Degenerate {
-            what: "transit-time distribution",
-            detail: format!("all {} times are equal ({lo} s)", times.len()),
-        });
-    }
+    let (lo, hi) = time_span("transit-time distribution", times)?;
     let w = (hi - lo) / bins as f64;
     let mut counts = vec![0usize; bins];
     for &t in times {
@@ -295,14 +288,7 @@ pub fn fit_velocity_relaxation(t: &[f64], v: &[f64]) -> Result<Relaxation, Analy
     check_len("velocity relaxation", t.len(), 5)?;
     check_times("velocity relaxation t", t)?;
     crate::error::check_all_finite("velocity relaxation v", v)?;
-    let tmax = t.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    let tmin = t.iter().copied().fold(f64::INFINITY, f64::min);
-    if !(tmax > tmin) {
-        return Err(AnalysisError::Degenerate {
-            what: "velocity relaxation",
-            detail: format!("all {} times are equal ({tmin} s)", t.len()),
-        });
-    }
+    let (tmin, tmax) = time_span("velocity relaxation", t)?;
     let mut idx: Vec<usize> = (0..t.len()).collect();
     idx.sort_unstable_by(|&a, &b| t[a].total_cmp(&t[b]));
     let k = (idx.len() / 5).max(1);

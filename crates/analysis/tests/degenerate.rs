@@ -1,6 +1,9 @@
 //! Degenerate input returns an error that says what is wrong; arbitrary input never panics or
 //! loops.
 
+mod common;
+
+use common::{X, exact_curve, fit_default};
 use proptest::prelude::*;
 use tamis_analysis::AnalysisError;
 use tamis_analysis::elution::{
@@ -12,13 +15,7 @@ use tamis_analysis::transit::{fit_velocity_relaxation, stationary_velocity, tran
 use tamis_analysis::window::{WindowOptions, find_linear_window};
 
 fn fit(t: &[f64], c: &[f64]) -> Result<tamis_analysis::elution::ElutionFit, AnalysisError> {
-    fit_elution(
-        ElutionLaw::Advection,
-        0.16,
-        t,
-        c,
-        &ElutionFitOptions::default(),
-    )
+    fit_default(ElutionLaw::Advection, t, c)
 }
 
 fn message(r: Result<impl std::fmt::Debug, AnalysisError>) -> String {
@@ -28,10 +25,7 @@ fn message(r: Result<impl std::fmt::Debug, AnalysisError>) -> String {
 #[test]
 fn elution_fit_errors_say_what_is_wrong() {
     let good_t: Vec<f64> = (1..50).map(|i| i as f64 * 0.2).collect();
-    let good_c: Vec<f64> = good_t
-        .iter()
-        .map(|&t| ElutionLaw::Advection.cumulative(0.16, &LawParams::new(0.04, 2e-4), t))
-        .collect();
+    let good_c = exact_curve(ElutionLaw::Advection, &LawParams::new(0.04, 2e-4), &good_t);
     assert!(fit(&good_t, &good_c).is_ok());
 
     let m = message(fit(&[], &[]));
@@ -69,7 +63,7 @@ fn elution_fit_errors_say_what_is_wrong() {
     assert!(m.contains("depth x (m) = -1"), "{m}");
     let m = message(fit_elution(
         ElutionLaw::Advection,
-        0.16,
+        X,
         &good_t,
         &good_c,
         &ElutionFitOptions::default().fix(Param::K, 0.1),
@@ -77,7 +71,7 @@ fn elution_fit_errors_say_what_is_wrong() {
     assert!(m.contains("K is not a parameter"), "{m}");
     let m = message(fit_elution(
         ElutionLaw::Advection,
-        0.16,
+        X,
         &good_t,
         &good_c,
         &ElutionFitOptions::default().fix(Param::V, -2.0),
@@ -85,7 +79,7 @@ fn elution_fit_errors_say_what_is_wrong() {
     assert!(m.contains("V = -2"), "{m}");
     let m = message(fit_elution(
         ElutionLaw::Advection,
-        0.16,
+        X,
         &good_t,
         &good_c,
         &ElutionFitOptions::default().weighting(Weighting::PerPoint(vec![0.0; good_t.len()])),
@@ -123,11 +117,7 @@ fn other_estimators_reject_degenerate_input() {
     let m = message(mixing_plateau(&t[..3], &t[..3], 4, 0.01));
     assert!(m.contains("3 points given, at least 4"), "{m}");
     let big = [1e300; 3];
-    let heavy = Species {
-        x: &big,
-        y: &big,
-        particle_mass: 1e308,
-    };
+    let heavy = Species::new(&big, &big, 1e308);
     let m = message(rose_index(heavy, heavy, &MixingOptions::default()));
     assert!(m.contains("total mass"), "{m}");
     let m = message(Receptacle::from_positions(
@@ -179,7 +169,7 @@ proptest! {
             prop_assert!(f.iterations <= 100);
             prop_assert!(f.velocity().value > 0.0 && f.d_par().value > 0.0);
         }
-        let _ = fit_elution(law, 0.16, &t[..n], &c[..n], &ElutionFitOptions::default());
+        let _ = fit_elution(law, X, &t[..n], &c[..n], &ElutionFitOptions::default());
     }
 
     #[test]
@@ -192,10 +182,10 @@ proptest! {
         t.sort_by(f64::total_cmp);
         let p = LawParams::new(v, d);
         let c: Vec<f64> = t.iter().zip(&noise).map(|(&t, e)| {
-            ElutionLaw::Advection.cumulative(0.16, &p, t) + e
+            ElutionLaw::Advection.cumulative(X, &p, t) + e
         }).collect();
         for law in ElutionLaw::ALL {
-            if let Ok(f) = fit_elution(law, 0.16, &t, &c, &ElutionFitOptions::default()) {
+            if let Ok(f) = fit_elution(law, X, &t, &c, &ElutionFitOptions::default()) {
                 prop_assert!(f.quality.rmse.is_finite());
                 prop_assert!(f.params.iter().all(|q| q.estimate.value.is_finite()));
             }
@@ -216,7 +206,7 @@ proptest! {
         let _ = find_linear_window("p", t, y, n, &WindowOptions { tolerance: tol, ..Default::default() });
         let _ = mixing_plateau(t, y, 4, tol);
         let a = Species { x: t, y, particle_mass: 1.0 };
-        let b = Species { x: y, y: t, particle_mass: tol.abs() };
+        let b = Species::new(y, t, tol.abs());
         let _ = rose_index(a, b, &MixingOptions::default());
         if let Ok(r) = Receptacle::from_positions(t, y, (0.0, 0.0), 0.01, 20) {
             let _ = r.fit_gaussian();
@@ -237,8 +227,8 @@ proptest! {
         let x: Vec<f64> = (0..n).map(|i| i as f64 * 0.01).collect();
         let _ = tamis_analysis::transit::time_distribution(&x, bins);
         let _ = Receptacle::from_positions(&x, &x, (0.0, 0.0), 0.01, bins % 100_000);
-        let a = Species { x: &x, y: &x, particle_mass: ma };
-        let b = Species { x: &x, y: &x, particle_mass: mb };
+        let a = Species::new(&x, &x, ma);
+        let b = Species::new(&x, &x, mb);
         for sampling in [
             tamis_analysis::mixing::Sampling::Samples(k),
             tamis_analysis::mixing::Sampling::SampleMass(m0),

@@ -1,13 +1,12 @@
 //! Recovery of known V and D_∥ from synthetic cumulative curves with 1 % noise (5,000 points).
 
-use rand::SeedableRng;
-use rand_distr::{Distribution, Normal};
-use rand_xoshiro::Xoshiro256PlusPlus;
+mod common;
+
+use common::{X, exact_curve, fit_default, noisy_curve, rel};
 use tamis_analysis::elution::{
     ElutionFitOptions, ElutionLaw, LawParams, Param, Weighting, fit_elution,
 };
 
-const X: f64 = 0.16; // bed height H = 10 D at D = 16 mm
 const N: usize = 5000;
 
 fn truth(law: ElutionLaw) -> LawParams {
@@ -28,20 +27,11 @@ fn truth(law: ElutionLaw) -> LawParams {
 
 fn curve(law: ElutionLaw, p: &LawParams, seed: u64) -> (Vec<f64>, Vec<f64>) {
     let mean = p.r * X / p.v;
-    let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
-    let noise = Normal::new(0.0, 0.01).unwrap();
     let t: Vec<f64> = (0..N)
         .map(|i| mean * (0.1 + 2.9 * i as f64 / (N - 1) as f64))
         .collect();
-    let c = t
-        .iter()
-        .map(|&t| law.cumulative(X, p, t) + noise.sample(&mut rng))
-        .collect();
+    let c = noisy_curve(law, p, &t, seed);
     (t, c)
-}
-
-fn rel(a: f64, b: f64) -> f64 {
-    (a - b).abs() / b.abs()
 }
 
 #[test]
@@ -132,14 +122,7 @@ fn short_time_weighting_changes_the_diffusion_fit_but_converges() {
     // (2.1) fitted to an ADE curve: the weighted fit (Fig 2.11) follows the early rise better.
     let p = LawParams::new(0.04, 6.0e-4);
     let (t, c) = curve(ElutionLaw::Advection, &p, 7);
-    let plain = fit_elution(
-        ElutionLaw::Diffusion,
-        X,
-        &t,
-        &c,
-        &ElutionFitOptions::default(),
-    )
-    .unwrap();
+    let plain = fit_default(ElutionLaw::Diffusion, &t, &c).unwrap();
     let weighted = fit_elution(
         ElutionLaw::Diffusion,
         X,
@@ -168,18 +151,8 @@ fn huge_peclet_fit_is_finite_and_accurate() {
     let t: Vec<f64> = (0..2000)
         .map(|i| mean * (0.9 + 0.2 * i as f64 / 1999.0))
         .collect();
-    let c: Vec<f64> = t
-        .iter()
-        .map(|&t| ElutionLaw::Advection.cumulative(X, &p, t))
-        .collect();
-    let fit = fit_elution(
-        ElutionLaw::Advection,
-        X,
-        &t,
-        &c,
-        &ElutionFitOptions::default(),
-    )
-    .unwrap();
+    let c = exact_curve(ElutionLaw::Advection, &p, &t);
+    let fit = fit_default(ElutionLaw::Advection, &t, &c).unwrap();
     assert!(rel(fit.velocity().value, p.v) < 1e-6, "{fit:?}");
     assert!(rel(fit.d_par().value, p.d_par) < 1e-4, "{fit:?}");
 }
@@ -234,31 +207,14 @@ fn censored_and_shifted_curves_still_converge() {
         .map(|&t| (t, ElutionLaw::Advection.cumulative(X, &p, t)))
         .take_while(|&(_, c)| c < 0.6)
         .unzip();
-    let fit = fit_elution(
-        ElutionLaw::Advection,
-        X,
-        &t,
-        &c,
-        &ElutionFitOptions::default(),
-    )
-    .unwrap();
+    let fit = fit_default(ElutionLaw::Advection, &t, &c).unwrap();
     assert!(fit.termination.converged(), "{fit:?}");
     assert!(rel(fit.velocity().value, p.v) < 1e-4, "{fit:?}");
     assert!(rel(fit.d_par().value, p.d_par) < 1e-3, "{fit:?}");
     // Data only from t = 3 s on (the early part missing).
     let t: Vec<f64> = (0..500).map(|i| 3.0 + i as f64 * 0.02).collect();
-    let c: Vec<f64> = t
-        .iter()
-        .map(|&t| ElutionLaw::Advection.cumulative(X, &p, t))
-        .collect();
-    let fit = fit_elution(
-        ElutionLaw::Advection,
-        X,
-        &t,
-        &c,
-        &ElutionFitOptions::default(),
-    )
-    .unwrap();
+    let c = exact_curve(ElutionLaw::Advection, &p, &t);
+    let fit = fit_default(ElutionLaw::Advection, &t, &c).unwrap();
     assert!(rel(fit.velocity().value, p.v) < 1e-4, "{fit:?}");
 }
 
@@ -266,13 +222,8 @@ fn censored_and_shifted_curves_still_converge() {
 fn long_curves_are_split_deterministically() {
     // 60,000 points take the two-thread path; the fixed split gives bit-identical results.
     let p = LawParams::new(0.04, 2.0e-4);
-    let mut rng = Xoshiro256PlusPlus::seed_from_u64(99);
-    let noise = Normal::new(0.0, 0.01).unwrap();
     let t: Vec<f64> = (0..60_000).map(|i| 0.4 + i as f64 * 2e-4).collect();
-    let c: Vec<f64> = t
-        .iter()
-        .map(|&t| ElutionLaw::Advection.cumulative(X, &p, t) + noise.sample(&mut rng))
-        .collect();
+    let c = noisy_curve(ElutionLaw::Advection, &p, &t, 99);
     let opts = ElutionFitOptions::default();
     let a = fit_elution(ElutionLaw::Advection, X, &t, &c, &opts).unwrap();
     let b = fit_elution(ElutionLaw::Advection, X, &t, &c, &opts).unwrap();

@@ -1,43 +1,19 @@
 //! The Rose index on fully segregated and well-shuffled pairs of species.
 
-use rand::{RngExt, SeedableRng};
+mod common;
+
+use common::TwoDiscs;
+use rand::SeedableRng;
 use rand_xoshiro::Xoshiro256PlusPlus;
 use tamis_analysis::mixing::{MixingOptions, Sampling, Species, concentration_profile, rose_index};
-
-/// `n` points uniform in the disc of radius `r` centred at `(cx, 0)`.
-fn disc(rng: &mut Xoshiro256PlusPlus, n: usize, r: f64, cx: f64) -> (Vec<f64>, Vec<f64>) {
-    (0..n)
-        .map(|_| {
-            loop {
-                let (x, y) = (rng.random_range(-r..r), rng.random_range(-r..r));
-                if x * x + y * y <= r * r {
-                    break (cx + x, y);
-                }
-            }
-        })
-        .unzip()
-}
 
 #[test]
 fn segregated_species_give_m_near_zero() {
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(5);
     // Two blobs side by side along x, as released (Fig 5.1).
-    let (ax, ay) = disc(&mut rng, 5000, 0.01, -0.012);
-    let (bx, by) = disc(&mut rng, 5000, 0.01, 0.012);
-    let s = rose_index(
-        Species {
-            x: &ax,
-            y: &ay,
-            particle_mass: 1.0,
-        },
-        Species {
-            x: &bx,
-            y: &by,
-            particle_mass: 1.0,
-        },
-        &MixingOptions::default(),
-    )
-    .unwrap();
+    let d = TwoDiscs::new(&mut rng, 0.01, (5000, -0.012), (5000, 0.012));
+    let (a, b) = d.species(1.0, 1.0);
+    let s = rose_index(a, b, &MixingOptions::default()).unwrap();
     assert!((s.sigma0_2 - 0.25).abs() < 1e-15 && (s.f_a - 0.5).abs() < 1e-15);
     assert!(s.index.abs() < 0.02, "{s:?}");
     assert!(s.sigma_m2 <= s.sigma0_2 + 1e-15);
@@ -46,38 +22,17 @@ fn segregated_species_give_m_near_zero() {
 #[test]
 fn shuffled_species_give_m_near_one_and_the_binomial_variance() {
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(6);
-    let (ax, ay) = disc(&mut rng, 20_000, 0.05, 0.0);
-    let (bx, by) = disc(&mut rng, 20_000, 0.05, 0.0);
-    let s = rose_index(
-        Species {
-            x: &ax,
-            y: &ay,
-            particle_mass: 1.0,
-        },
-        Species {
-            x: &bx,
-            y: &by,
-            particle_mass: 1.0,
-        },
-        &MixingOptions::default(),
-    )
-    .unwrap();
+    let d = TwoDiscs::new(&mut rng, 0.05, (20_000, 0.0), (20_000, 0.0));
+    let (a, b) = d.species(1.0, 1.0);
+    let s = rose_index(a, b, &MixingOptions::default()).unwrap();
     assert!(s.index > 0.99, "{s:?}");
     // A random mixture sits at Lacey's σ_R² (5.7): (5.8) σ_R² ≲ σ_m² ≪ σ₀².
     let ratio = s.sigma_m2 / s.sigma_r2;
     assert!(ratio > 0.7 && ratio < 1.3, "{s:?}");
     // Fewer, larger samples (m0 inside (5.11)) do not change the verdict.
     let s = rose_index(
-        Species {
-            x: &ax,
-            y: &ay,
-            particle_mass: 1.0,
-        },
-        Species {
-            x: &bx,
-            y: &by,
-            particle_mass: 1.0,
-        },
+        a,
+        b,
         &MixingOptions {
             sampling: Sampling::SampleMass(1000.0),
             ..Default::default()
@@ -92,18 +47,8 @@ fn shuffled_species_give_m_near_one_and_the_binomial_variance() {
 fn unequal_sizes_with_equal_total_mass() {
     // d/d2 = 2 with N2 = 8 N (Table 5.1 rule): equal masses, f_A = 1/2.
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(7);
-    let (ax, ay) = disc(&mut rng, 1000, 0.03, 0.0);
-    let (bx, by) = disc(&mut rng, 8000, 0.03, 0.0);
-    let a = Species {
-        x: &ax,
-        y: &ay,
-        particle_mass: 8.0,
-    };
-    let b = Species {
-        x: &bx,
-        y: &by,
-        particle_mass: 1.0,
-    };
+    let d = TwoDiscs::new(&mut rng, 0.03, (1000, 0.0), (8000, 0.0));
+    let (a, b) = d.species(8.0, 1.0);
     let s = rose_index(a, b, &MixingOptions::default()).unwrap();
     assert!((s.f_a - 0.5).abs() < 1e-15);
     assert!(s.index > 0.9, "{s:?}");
@@ -112,23 +57,9 @@ fn unequal_sizes_with_equal_total_mass() {
     let mean = prof.iter().map(|p| p.1).sum::<f64>() / prof.len() as f64;
     assert!((mean - 0.5).abs() < 0.1, "{prof:?}");
     // Segregated by side: c_a is 1 on one side and 0 on the other.
-    let (ax, ay) = disc(&mut rng, 1000, 0.01, -0.012);
-    let (bx, by) = disc(&mut rng, 8000, 0.01, 0.012);
-    let prof = concentration_profile(
-        Species {
-            x: &ax,
-            y: &ay,
-            particle_mass: 8.0,
-        },
-        Species {
-            x: &bx,
-            y: &by,
-            particle_mass: 1.0,
-        },
-        &MixingOptions::default(),
-        8,
-    )
-    .unwrap();
+    let d = TwoDiscs::new(&mut rng, 0.01, (1000, -0.012), (8000, 0.012));
+    let (a, b) = d.species(8.0, 1.0);
+    let prof = concentration_profile(a, b, &MixingOptions::default(), 8).unwrap();
     assert_eq!(prof.first().unwrap().1, 1.0);
     assert_eq!(prof.last().unwrap().1, 0.0);
 }
@@ -136,23 +67,11 @@ fn unequal_sizes_with_equal_total_mass() {
 #[test]
 fn invalid_mixing_input_is_rejected() {
     let x = [0.0, 1.0];
-    let ok = Species {
-        x: &x,
-        y: &x,
-        particle_mass: 1.0,
-    };
-    let empty = Species {
-        x: &[],
-        y: &[],
-        particle_mass: 1.0,
-    };
+    let ok = Species::new(&x, &x, 1.0);
+    let empty = Species::new(&[], &[], 1.0);
     assert!(rose_index(ok, empty, &MixingOptions::default()).is_err());
     let nan = [f64::NAN, 0.0];
-    let bad = Species {
-        x: &nan,
-        y: &x,
-        particle_mass: 1.0,
-    };
+    let bad = Species::new(&nan, &x, 1.0);
     let e = rose_index(bad, ok, &MixingOptions::default()).unwrap_err();
     assert!(e.to_string().contains("not finite"), "{e}");
     let opts = MixingOptions {
