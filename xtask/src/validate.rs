@@ -10,10 +10,11 @@
 //! Layout: [`scene`] builds and runs the shared percolation scene (bed + blob → event engine),
 //! [`trend`] turns a series into a verdict, [`plot`] draws SVGs, [`report`] writes the README;
 //! one module per figure family ([`packing`], [`collapse`], [`percolation`], [`dispersion`],
-//! [`soft`]).
+//! [`soft`], [`mixing`]).
 
 mod collapse;
 mod dispersion;
+mod mixing;
 mod packing;
 mod percolation;
 mod plot;
@@ -149,14 +150,18 @@ const FIGURES: &[Entry] = &[
         id: "fig4_21",
         run: soft::fig4_21,
     },
+    Entry {
+        id: "fig5_9",
+        run: mixing::fig5_9,
+    },
+    Entry {
+        id: "fig5_10",
+        run: mixing::fig5_10,
+    },
 ];
 
 /// Figures not reproduced yet, with the reason (listed in the report).
-const PENDING: &[(&str, &str)] = &[(
-    "fig5_9",
-    "mixing index M_∞ ≈ 0.8 of two blobs (MD): not wired yet — needs the facade's two-blob \
-     scene and `tamis_analysis::mixing::rose_index` over the samples' positions",
-)];
+const PENDING: &[(&str, &str)] = &[];
 
 /// Runs the command.
 pub fn run(args: &[String]) -> Result<(), String> {

@@ -27,7 +27,8 @@ use tamis_packing::{BlobParams, PowellParams, blob, generate};
 /// Bed-sphere mean diameter D, m (the thesis' glass beads).
 pub const BED_D: f64 = 0.016;
 
-/// Event budget per released particle of an event-driven run (plus a fixed 2 M).
+/// Event budget per released particle of an event-driven run at H/D ≤ 14 (proportionally more
+/// for taller beds; plus a fixed 2 M).
 const EVENTS_PER_PARTICLE: u64 = 4000;
 
 /// Which engine runs a scene.
@@ -195,7 +196,11 @@ impl Percolation {
         // fails with a clear message instead of holding the report (typical runs need
         // ~2000 events per particle).
         let cfg = EventConfig {
-            max_events: Some(EVENTS_PER_PARTICLE * self.n as u64 + 2_000_000),
+            max_events: Some(
+                (EVENTS_PER_PARTICLE as f64 * (self.h_over_d / 14.0).max(1.0)) as u64
+                    * self.n as u64
+                    + 2_000_000,
+            ),
             ..EventConfig::default()
         };
         let mut engine = EventEngine::new(system, cfg, observe, stop).map_err(|e| e.to_string())?;
@@ -296,6 +301,11 @@ impl RunCache {
         }
     }
 
+    /// Worker threads.
+    pub fn threads(&self) -> usize {
+        self.threads
+    }
+
     /// Runs every scene not run yet (in parallel), then returns all results in order.
     pub fn get_all(&mut self, scenes: &[Percolation]) -> Vec<Result<Arc<Run>, String>> {
         let mut todo: Vec<Percolation> = Vec::new();
@@ -353,6 +363,11 @@ impl RunCache {
 /// gives a value.
 pub fn over_seeds(runs: &[Arc<Run>], f: impl Fn(&Run) -> Option<Estimate>) -> Option<Estimate> {
     let v: Vec<Estimate> = runs.iter().filter_map(|r| f(r)).collect();
+    combine(&v)
+}
+
+/// Mean of per-seed estimates with the error rule of [`over_seeds`]; `None` if `v` is empty.
+pub fn combine(v: &[Estimate]) -> Option<Estimate> {
     let k = v.len() as f64;
     if v.is_empty() {
         return None;
