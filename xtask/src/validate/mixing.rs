@@ -727,9 +727,9 @@ mod tests {
 
     #[test]
     fn equal_volumes_give_the_table_5_1_crowding() {
-        for r in [1.1, 1.5, 2.0] {
+        for (r, n2) in [(1.1, 532), (1.5, 1350), (2.0, 3200)] {
             let m = Mixer::thesis(400, r, 1.0, 1);
-            assert_eq!(m.n2(), (400.0 * r * r * r as f64).round() as usize);
+            assert_eq!(m.n2(), n2);
             // N_p counts both species: twice the 12.6 of N = 400 at D/d = 10.
             assert!((m.n_p() - 25.2).abs() < 0.05, "{r}: {}", m.n_p());
         }
