@@ -626,8 +626,10 @@ pub fn run(args: &[String]) -> Result<(), String> {
                             row.n,
                             r.label(),
                             s.secs * 1e9,
-                            s.rss_kb
-                                .map_or("–".into(), |kb| format!("{:.1} MB", kb as f64 / 1e3))
+                            s.rss_kb.map_or("–".into(), |kb| format!(
+                                "{:.1} MB",
+                                kb as f64 * 1024.0 / 1e6
+                            ))
                         );
                         row.samples[k].push(s);
                     }
