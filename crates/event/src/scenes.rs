@@ -226,31 +226,24 @@ mod tests {
 
     #[test]
     fn bad_boxes_are_rejected_with_the_parameter_named() {
-        let e = RandomBox {
+        let error = |b: RandomBox| b.system().unwrap_err().to_string();
+        let side = RandomBox {
             side: -1.0,
             ..small()
-        }
-        .system()
-        .unwrap_err();
-        assert!(e.to_string().contains("random box side (m) = -1"), "{e}");
-        let e = RandomBox {
+        };
+        let e = error(side);
+        assert!(e.contains("random box side (m) = -1"), "{e}");
+        let e = error(RandomBox {
             particle_z: 0.03..0.002,
             ..small()
-        }
-        .system()
-        .unwrap_err();
-        assert!(e.to_string().contains("particle height range"), "{e}");
+        });
+        assert!(e.contains("particle height range"), "{e}");
         // 20 grains of radius 3 mm cannot fit in one 2 cm × 2 cm layer 1 mm thick.
-        let e = RandomBox {
+        let e = error(RandomBox {
             grains: 20,
             grain_z: 0.004..0.005,
             ..small()
-        }
-        .system()
-        .unwrap_err();
-        assert!(
-            e.to_string().contains("grains placed in the random box"),
-            "{e}"
-        );
+        });
+        assert!(e.contains("grains placed in the random box"), "{e}");
     }
 }
