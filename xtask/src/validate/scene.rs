@@ -29,7 +29,7 @@ pub const BED_D: f64 = 0.016;
 
 /// Event budget per released particle of an event-driven run at H/D ≤ 14 (proportionally more
 /// for taller beds; plus a fixed 2 M).
-const EVENTS_PER_PARTICLE: u64 = 4000;
+const EVENTS_PER_PARTICLE: u64 = 30_000;
 
 /// Which engine runs a scene.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -193,8 +193,8 @@ impl Percolation {
             ..StopRule::default()
         };
         // A budget of events: a run that grinds through tiny intervals without stalling outright
-        // fails with a clear message instead of holding the report (typical runs need
-        // ~2000 events per particle).
+        // fails with a clear message instead of holding the report (runs at e_pg = 0.84 need
+        // ~1500 events per particle, at e_pg = 0.6 about 21 000: the TC model's minimal hops).
         let cfg = EventConfig {
             max_events: Some(
                 (EVENTS_PER_PARTICLE as f64 * (self.h_over_d / 14.0).max(1.0)) as u64
