@@ -180,6 +180,10 @@ pub struct Outputs {
     pub final_data: Option<String>,
 }
 
+fn default_rest_radius_over_d() -> f64 {
+    0.5
+}
+
 /// A complete percolation scene.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Scene {
@@ -209,8 +213,13 @@ pub struct Scene {
     pub skin: Option<f64>,
     /// Observers.
     pub observers: ObserverSpec,
-    /// Stop rule.
+    /// Stop rule (`rest_speed` is the event engine's rest threshold per collision).
     pub stop: StopRule,
+    /// Soft engine's trapping rule: a particle confined within this many bed diameters of
+    /// one position for `stop.rest_time` is trapped (default 0.5: one grain radius, about a
+    /// pore; a wedged grain rolling to and fro in its pocket sweeps up to about D/4).
+    #[serde(default = "default_rest_radius_over_d")]
+    pub rest_radius_over_d: f64,
     /// Force-loop threads (results do not depend on it).
     pub threads: usize,
     /// Output files.
@@ -302,6 +311,7 @@ impl Scene {
                 rest_speed: 1e-3,
                 rest_time: 0.5,
             },
+            rest_radius_over_d: default_rest_radius_over_d(),
             threads: 1,
             outputs: Outputs::default(),
         }
@@ -624,6 +634,7 @@ impl Scene {
         Self::check_positive("skin (m)", skin)?;
         let o = &self.observers;
         Self::check_positive("observers.sample_interval (s)", o.sample_interval)?;
+        Self::check_positive("rest_radius_over_d", self.rest_radius_over_d)?;
         let config = SoftConfig {
             dt,
             skin,
@@ -635,6 +646,7 @@ impl Scene {
             stop: self.stop,
             threads: self.threads,
             rest_check_interval: 1e-3,
+            rest_radius: self.rest_radius_over_d * bed_d,
         };
         let choice = RunChoice {
             laws: LawChoice {

@@ -279,12 +279,14 @@ impl Default for ObserverConfig {
 
 /// When a run stops. A run ends when every particle has exited or been declared trapped, or at
 /// `time_cap`. With friction a grain can stay wedged forever (seen in LIGGGHTS with μ = 0.3),
-/// so a particle whose speed stays below `rest_speed` for `rest_time` is recorded as trapped.
+/// so a particle that stays within `rest_speed × rest_time` of one position for `rest_time`
+/// (its mean speed over that time is below `rest_speed`, whatever it does inside that ball:
+/// a wedged grain keeps vibrating in its undamped tangential springs) is recorded as trapped.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct StopRule {
     /// Hard limit on simulated time, s.
     pub time_cap: f64,
-    /// Speed below which a particle counts as at rest, m/s.
+    /// Mean speed over `rest_time` below which a particle counts as at rest, m/s.
     pub rest_speed: f64,
     /// Time a particle must stay at rest to be declared trapped, s.
     pub rest_time: f64,

@@ -21,11 +21,18 @@ pub struct SoftConfig {
     pub threads: usize,
     /// Interval between rest checks for the trapping rule, s.
     pub rest_check_interval: f64,
+    /// Confinement radius of the trapping rule, m: a particle that stays within this distance
+    /// of one position for the stop rule's `rest_time` is trapped (mean speed below
+    /// `rest_radius / rest_time`). A wedged grain never comes to rest in this model: without
+    /// rolling resistance or tangential damping it can roll to and fro in its pocket forever,
+    /// so the rule asks for confinement, not for zero speed. The scene sets D/2 (about one pore;
+    /// such a grain in the thesis's bed sweeps up to about D/4).
+    pub rest_radius: f64,
 }
 
 impl SoftConfig {
     /// Settings with time step `dt` (s) and skin `skin` (m), default observers and stop rule,
-    /// one thread.
+    /// one thread, rest checks every 1 ms, confinement radius 8 mm (D/2 of the thesis's bed).
     pub fn new(dt: f64, skin: f64) -> Self {
         Self {
             dt,
@@ -34,6 +41,7 @@ impl SoftConfig {
             stop: StopRule::default(),
             threads: 1,
             rest_check_interval: 1e-3,
+            rest_radius: 8e-3,
         }
     }
 
@@ -46,6 +54,7 @@ impl SoftConfig {
             ("dt (s)", self.dt),
             ("skin (m)", self.skin),
             ("rest_check_interval (s)", self.rest_check_interval),
+            ("rest_radius (m)", self.rest_radius),
         ] {
             if !(v.is_finite() && v > 0.0) {
                 return Err(SoftError::Config {

@@ -304,6 +304,23 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
         } else {
             Vec::new()
         };
+        // Store particles in space-filling-curve order so that list partners sit close in
+        // memory (the force loop's partner loads are its cache misses). The integrator is
+        // fresh, so its state needs no reordering.
+        let order = spatial_order(&domain, &pos, 2.0 * rmax_p + cfg.skin);
+        let (id, pos, vel, radius, mass, material) = (
+            permuted(id, &order),
+            permuted(pos, &order),
+            permuted(vel, &order),
+            permuted(radius, &order),
+            permuted(mass, &order),
+            permuted(material, &order),
+        );
+        let omega = if I::ROTATION {
+            permuted(omega, &order)
+        } else {
+            omega
+        };
         let pool = if cfg.threads > 1 {
             Some(
                 rayon::ThreadPoolBuilder::new()
@@ -389,6 +406,26 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
         e.rest_ref.clone_from(&e.pos);
         e.sample_if_due();
         Ok(e)
+    }
+
+    /// Replaces the stop rule (e.g. to extend the time cap of a restored run).
+    ///
+    /// # Errors
+    /// [`SoftError::Core`] naming a non-positive value.
+    pub fn set_stop_rule(&mut self, stop: tamis_core::StopRule) -> Result<(), SoftError> {
+        stop.validate()?;
+        self.cfg.stop = stop;
+        Ok(())
+    }
+
+    /// The two class laws (for [`Engine::restore`] of a checkpoint of this engine).
+    pub fn laws(&self) -> &ClassLaws<N, T> {
+        &self.laws
+    }
+
+    /// The integrator with its current per-particle state.
+    pub fn integrator(&self) -> &I {
+        &self.integ
     }
 
     /// Simulated time, s.
@@ -921,24 +958,19 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
         self.sample_if_due();
         if time >= self.next_rest {
             self.next_rest = time + self.cfg.rest_check_interval;
-            // At rest = mean speed over the check interval below rest_speed (net displacement
-            // since the last check): a wedged grain that keeps vibrating in its contacts (no
-            // tangential damping) counts as at rest, a grain at the apex of a bounce does not
-            // stay so for rest_time.
-            let rs = self.cfg.stop.rest_speed * self.cfg.rest_check_interval;
+            // Trapped = confined within rest_radius of an anchor for rest_time: a wedged grain
+            // rolls to and fro in its pocket forever (no rolling resistance, undamped
+            // tangential springs), a grain crossing a pore or bouncing does not stay confined.
+            // Leaving the ball re-anchors at the current position.
+            let reach = self.cfg.rest_radius;
             let mut all = !self.pos.is_empty();
             for i in 0..self.pos.len() {
                 let moved = (self.pos[i] - self.rest_ref[i]).length_squared();
-                self.rest_ref[i] = self.pos[i];
-                if moved < rs * rs {
-                    if self.rest_since[i].is_nan() {
-                        self.rest_since[i] = time;
-                    }
-                    all &= time - self.rest_since[i] >= self.cfg.stop.rest_time;
-                } else {
-                    self.rest_since[i] = f64::NAN;
-                    all = false;
+                if !(moved <= reach * reach) || self.rest_since[i].is_nan() {
+                    self.rest_ref[i] = self.pos[i];
+                    self.rest_since[i] = time;
                 }
+                all &= time - self.rest_since[i] >= self.cfg.stop.rest_time;
             }
             self.all_at_rest = all;
         }
@@ -1057,6 +1089,38 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
             },
         })
     }
+}
+
+/// Indices of `pos` sorted along a Morton (Z-order) curve over cells of side `cell` of the
+/// wrapped positions; ties keep index order, so the order is deterministic.
+fn spatial_order(domain: &Domain, pos: &[DVec3], cell: f64) -> Vec<usize> {
+    // Spreads the low 21 bits of x so that two zero bits separate consecutive ones.
+    fn spread(x: u64) -> u64 {
+        let mut x = x & 0x1f_ffff;
+        x = (x | x << 32) & 0x001f_0000_0000_ffff;
+        x = (x | x << 16) & 0x001f_0000_ff00_00ff;
+        x = (x | x << 8) & 0x100f_00f0_0f00_f00f;
+        x = (x | x << 4) & 0x10c3_0c30_c30c_30c3;
+        (x | x << 2) & 0x1249_2492_4924_9249
+    }
+    let lo = domain.lo();
+    let cell = if cell > 0.0 && cell.is_finite() {
+        cell
+    } else {
+        1.0
+    };
+    let key = |p: DVec3| -> u64 {
+        let w = domain.wrap(p) - lo;
+        let c = |x: f64| (x / cell).clamp(0.0, 2_097_151.0) as u64;
+        spread(c(w.x)) | spread(c(w.y)) << 1 | spread(c(w.z)) << 2
+    };
+    let mut keyed: Vec<(u64, usize)> = pos.iter().enumerate().map(|(i, &p)| (key(p), i)).collect();
+    keyed.sort_unstable();
+    keyed.into_iter().map(|(_, i)| i).collect()
+}
+
+fn permuted<T: Copy>(v: Vec<T>, order: &[usize]) -> Vec<T> {
+    order.iter().map(|&i| v[i]).collect()
 }
 
 /// Takes the history of a touching entry: the stored one if it was advanced at the previous

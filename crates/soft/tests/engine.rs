@@ -231,3 +231,142 @@ fn leaving_through_the_top_is_an_error_naming_the_particle_and_step() {
     }
     assert!(err.to_string().contains("particle id 3"), "{err}");
 }
+
+/// Three grains in a triangle whose hole is narrower than a particle, in a periodic 3 D × 3 D
+/// box: particle 0 is dropped onto the hole and wedges there; particle 1 falls beside the
+/// triangle, through the open box, and exits.
+fn wedge_scene(drop_height: f64) -> (System, DVec3) {
+    let l = 3.0 * D;
+    let rg = 0.5 * D;
+    let c = rg + 0.6 * R; // centroid-to-centre distance: hole radius 0.6 r
+    let centre = DVec3::new(0.5 * l, 0.5 * l, rg + 0.01);
+    let mut bed = Bed::new();
+    for k in 0..3 {
+        let a = std::f64::consts::TAU * k as f64 / 3.0;
+        bed.push(centre + c * DVec3::new(a.cos(), a.sin(), 0.0), rg, 0);
+    }
+    let domain = Domain::laterally_periodic(l, l, centre.z + 4.0 * D).unwrap();
+    let materials = MaterialTable::new(
+        vec![Material::glass(), Material::steel()],
+        PairProps::smooth(0.9),
+    )
+    .unwrap();
+    let mut p = Particles::new(true);
+    let m = mass();
+    let h = ((rg + R).powi(2) - c * c).sqrt();
+    let seat = centre + DVec3::new(0.0, 0.0, h);
+    p.push(
+        0,
+        seat + DVec3::new(1e-5, 0.0, drop_height),
+        DVec3::ZERO,
+        R,
+        m,
+        1,
+    );
+    p.push(
+        1,
+        DVec3::new(0.05 * l, 0.05 * l, centre.z),
+        DVec3::ZERO,
+        R,
+        m,
+        1,
+    );
+    let system = System {
+        domain,
+        materials,
+        bed,
+        particles: p,
+        time: 0.0,
+    };
+    (system, seat)
+}
+
+#[test]
+fn a_wedged_grain_is_reported_trapped_with_where_and_since_when() {
+    let (system, seat) = wedge_scene(8.0e-3);
+    let mut c = cfg(1);
+    c.dt = 5e-7;
+    c.stop.time_cap = 5.0;
+    c.stop.rest_time = 0.2;
+    c.rest_radius = 0.1 * D;
+    let e = FrictionEngine::new(
+        system,
+        friction_laws(),
+        VelocityVerlet::<HalfStep, true>::new(),
+        Method::DEFAULT,
+        c,
+    )
+    .unwrap();
+    let out = e.run().unwrap();
+    let o = &out.observations;
+    assert_eq!(out.stop, StopReason::RestTrapped, "t = {}", out.system.time);
+    assert_eq!(o.exits.len(), 1);
+    assert_eq!(o.exits[0].id, 1);
+    assert_eq!(o.trapped.len(), 1);
+    let t = &o.trapped[0];
+    assert_eq!(t.id, 0);
+    // Seated on the three grains (within the overlap mg/k and the rest ball).
+    assert!(
+        (t.position - seat).length() < 0.05 * R,
+        "{:?} vs {seat:?}",
+        t.position
+    );
+    // It fell 3 r, bounced and settled: at rest well before the end, not before it landed.
+    let t_fall = (2.0 * 3.0 * R / 9.81).sqrt();
+    assert!(
+        t.since > t_fall && t.since <= out.system.time - 0.2,
+        "{}",
+        t.since
+    );
+    // The run ends once the trapped grain has been at rest for rest_time, not at the cap.
+    assert!(out.system.time < 2.0, "{}", out.system.time);
+    o.check_accounting(0).unwrap();
+}
+
+#[test]
+fn an_elastic_grain_rattling_in_its_pocket_forever_counts_as_trapped() {
+    // e_pg = 1, no friction: dropped 1.5 mm above its seat, the grain bounces between the
+    // three grains for ever (it can never climb over them, 6 mm higher), so it is never at
+    // rest; it stays confined, so the run ends with it trapped instead of at the time cap.
+    let (system, seat) = wedge_scene(1.5e-3);
+    let m = mass();
+    let law = |e: f64, m_ij: f64| {
+        PairLaw::frictionless(
+            LsdNoAttraction::from_restitution(e, 2e5, m_ij, Targeting::Exact).unwrap(),
+        )
+    };
+    let laws = ClassLaws::<LsdNoAttraction, Frictionless> {
+        pg: law(1.0, m),
+        pp: law(1.0, 0.5 * m),
+    };
+    let mut c = cfg(1);
+    c.dt = 5e-7;
+    c.stop.time_cap = 4.0;
+    c.stop.rest_time = 1.2;
+    c.rest_radius = 0.5 * D;
+    type E = Engine<LsdNoAttraction, Frictionless, VelocityVerlet<HalfStep, false>, true>;
+    let mut e = E::new(
+        system,
+        laws,
+        VelocityVerlet::<HalfStep, false>::new(),
+        Method::DEFAULT,
+        c,
+    )
+    .unwrap();
+    // Still bouncing after a second: kinetic energy comparable to the drop's m g h.
+    assert_eq!(e.run_steps(2_000_000).unwrap(), StopReason::StepBudget);
+    let speed = e.velocities()[0].length();
+    let zmax = e.positions()[0].z;
+    let out = e.run().unwrap();
+    assert_eq!(out.stop, StopReason::RestTrapped, "t = {}", out.system.time);
+    let o = &out.observations;
+    assert_eq!(o.exits.len(), 1);
+    assert_eq!(o.trapped.len(), 1);
+    assert_eq!(o.trapped[0].id, 0);
+    assert!((o.trapped[0].position - seat).length() < 0.25 * D);
+    assert!(out.system.time < 2.5, "{}", out.system.time);
+    // The particle did not come to rest: the rule caught it by confinement alone.
+    let moving = speed > 1e-2 || (zmax - seat.z).abs() > 1e-4;
+    assert!(moving, "speed {speed}, z - seat {}", zmax - seat.z);
+    o.check_accounting(0).unwrap();
+}
