@@ -1,5 +1,5 @@
 //! Checkpoint and restart (bincode): the whole engine state — particles, Verlet lists, contact
-//! histories and their stamps, integrator state, observers, counters — so that a restarted run
+//! histories (inline in the list entries), integrator state, observers, counters — so that a restarted run
 //! reproduces the uninterrupted one bit for bit.
 //!
 //! The integrator's own state (velocity Verlet's last accelerations, Störmer's x(t) − x(t − dt),
@@ -19,7 +19,7 @@ use crate::engine::{BedEntry, PpEntry};
 use crate::{ClassLaws, Engine, RunStats, SoftConfig, SoftError};
 
 /// Version 2: the integrator's saved state replaces the restart from the last accelerations.
-const VERSION: u32 = 2;
+const VERSION: u32 = 3;
 
 #[derive(Serialize, Deserialize)]
 #[serde(
@@ -47,15 +47,11 @@ struct Snapshot<H, S> {
     list_owner: Vec<u32>,
     ref_pos: Vec<DVec3>,
     bed_start: Vec<u32>,
-    bed_list: Vec<BedEntry>,
+    bed_list: Vec<BedEntry<H>>,
     bed_key: Vec<u32>,
-    bed_hist: Vec<H>,
-    bed_stamp: Vec<u64>,
     pp_start: Vec<u32>,
-    pp_list: Vec<PpEntry>,
+    pp_list: Vec<PpEntry<H>>,
     pp_key: Vec<u32>,
-    pp_hist: Vec<H>,
-    pp_stamp: Vec<u64>,
     lists_valid: bool,
     passed: Vec<bool>,
     rest_since: Vec<f64>,
@@ -103,13 +99,9 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
             bed_start: self.bed_start.clone(),
             bed_list: self.bed_list.clone(),
             bed_key: self.bed_key.clone(),
-            bed_hist: self.bed_hist.clone(),
-            bed_stamp: self.bed_stamp.clone(),
             pp_start: self.pp_start.clone(),
             pp_list: self.pp_list.clone(),
             pp_key: self.pp_key.clone(),
-            pp_hist: self.pp_hist.clone(),
-            pp_stamp: self.pp_stamp.clone(),
             lists_valid: self.lists_valid,
             passed: self.passed.clone(),
             rest_since: self.rest_since.clone(),
@@ -196,13 +188,9 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
         e.bed_start = s.bed_start;
         e.bed_list = s.bed_list;
         e.bed_key = s.bed_key;
-        e.bed_hist = s.bed_hist;
-        e.bed_stamp = s.bed_stamp;
         e.pp_start = s.pp_start;
         e.pp_list = s.pp_list;
         e.pp_key = s.pp_key;
-        e.pp_hist = s.pp_hist;
-        e.pp_stamp = s.pp_stamp;
         e.lists_valid = s.lists_valid;
         e.passed = s.passed;
         e.rest_since = s.rest_since;

@@ -123,20 +123,26 @@ impl Energy {
     }
 }
 
-/// A contact-list entry against a bed grain: its (periodic-image) centre and radius.
+/// A contact-list entry against a bed grain: its (periodic-image) centre and radius, and the
+/// contact's history inline (the force loop streams the list, so a touching contact's history
+/// costs no extra cache miss; zero-sized without friction).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub(crate) struct BedEntry {
+pub(crate) struct BedEntry<H> {
     pub(crate) centre: DVec3,
     pub(crate) radius: f64,
+    /// Default = no contact in progress (reset at the first step without overlap).
+    pub(crate) hist: H,
 }
 
-/// A contact-list entry against another particle: its index and the periodic shift to add to
-/// its position.
+/// A contact-list entry against another particle: its index, the periodic shift to add to
+/// its position, and the contact's history inline.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub(crate) struct PpEntry {
+pub(crate) struct PpEntry<H> {
     pub(crate) j: u32,
     /// Index into the engine's table of periodic shifts ([`SHIFT_RANGE`]).
     pub(crate) shift: u32,
+    /// Default = no contact in progress.
+    pub(crate) hist: H,
 }
 
 /// Periodic shifts of particle pairs are stored as a code into a table of
@@ -171,17 +177,11 @@ pub struct Engine<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool>
     pub(crate) list_owner: Vec<u32>,
     pub(crate) ref_pos: Vec<DVec3>,
     pub(crate) bed_start: Vec<u32>,
-    pub(crate) bed_list: Vec<BedEntry>,
+    pub(crate) bed_list: Vec<BedEntry<ContactHistory<N, T>>>,
     pub(crate) bed_key: Vec<u32>,
-    pub(crate) bed_hist: Vec<ContactHistory<N, T>>,
-    /// Step at which each bed entry's history was last advanced (a history is valid only if
-    /// it was advanced at the previous step, so separation needs no write).
-    pub(crate) bed_stamp: Vec<u64>,
     pub(crate) pp_start: Vec<u32>,
-    pub(crate) pp_list: Vec<PpEntry>,
+    pub(crate) pp_list: Vec<PpEntry<ContactHistory<N, T>>>,
     pub(crate) pp_key: Vec<u32>,
-    pub(crate) pp_hist: Vec<ContactHistory<N, T>>,
-    pub(crate) pp_stamp: Vec<u64>,
     pub(crate) lists_valid: bool,
     shifts: Vec<DVec3>,
     // Observers.
@@ -214,7 +214,6 @@ pub struct SoftOutcome {
 struct Ctx<'a, N: NormalLaw, T: TangentialLaw> {
     laws: &'a ClassLaws<N, T>,
     dt: f64,
-    step: u64,
     gravity: DVec3,
     pos: &'a [DVec3],
     vel: &'a [DVec3],
@@ -222,10 +221,8 @@ struct Ctx<'a, N: NormalLaw, T: TangentialLaw> {
     radius: &'a [f64],
     mass: &'a [f64],
     bed_start: &'a [u32],
-    bed_list: &'a [BedEntry],
     shifts: &'a [DVec3],
     pp_start: &'a [u32],
-    pp_list: &'a [PpEntry],
 }
 
 struct Job<'a, H> {
@@ -233,10 +230,8 @@ struct Job<'a, H> {
     b: usize,
     acc: &'a mut [DVec3],
     alpha: &'a mut [DVec3],
-    bed_hist: &'a mut [H],
-    bed_stamp: &'a mut [u64],
-    pp_hist: &'a mut [H],
-    pp_stamp: &'a mut [u64],
+    bed: &'a mut [BedEntry<H>],
+    pp: &'a mut [PpEntry<H>],
 }
 
 /// What a force task returns: its counters and the reactions (partner index, Δacceleration,
@@ -372,13 +367,9 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
             bed_start: vec![0],
             bed_list: Vec::new(),
             bed_key: Vec::new(),
-            bed_hist: Vec::new(),
-            bed_stamp: Vec::new(),
             pp_start: vec![0],
             pp_list: Vec::new(),
             pp_key: Vec::new(),
-            pp_hist: Vec::new(),
-            pp_stamp: Vec::new(),
             lists_valid: false,
             shifts: (0..SHIFT_SIDE * SHIFT_SIDE)
                 .map(|c| {
@@ -693,23 +684,24 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
             }
             s
         };
-        // Active contacts (advanced at the last step) of the old lists.
+        // Contacts in progress (non-default history) of the old lists.
         let has_history = PairLaw::<N, T>::HAS_HISTORY;
-        let live = self.step.wrapping_sub(1);
+        let fresh = ContactHistory::<N, T>::default();
         let mut old_bed: HashMap<(u32, u32), ContactHistory<N, T>> = HashMap::new();
         let mut old_pp: HashMap<(u32, u32), ContactHistory<N, T>> = HashMap::new();
         if has_history {
             for (k, &owner) in self.list_owner.iter().enumerate() {
                 for e in self.bed_start[k] as usize..self.bed_start[k + 1] as usize {
-                    if self.bed_stamp[e] == live {
-                        old_bed.insert((owner, self.bed_key[e]), self.bed_hist[e]);
+                    if self.bed_list[e].hist != fresh {
+                        old_bed.insert((owner, self.bed_key[e]), self.bed_list[e].hist);
                     }
                 }
                 if PP {
                     for e in self.pp_start[k] as usize..self.pp_start[k + 1] as usize {
-                        if self.pp_stamp[e] == live {
+                        if self.pp_list[e].hist != fresh {
                             let other = self.pp_key[e];
-                            old_pp.insert((owner.min(other), owner.max(other)), self.pp_hist[e]);
+                            old_pp
+                                .insert((owner.min(other), owner.max(other)), self.pp_list[e].hist);
                         }
                     }
                 }
@@ -732,29 +724,27 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
             fill[i as usize] += 1;
         }
         let mut bed_list = Vec::with_capacity(nb);
-        let mut bed_hist = vec![ContactHistory::default(); if has_history { nb } else { 0 }];
-        let mut bed_stamp = vec![u64::MAX; if has_history { nb } else { 0 }];
         for i in 0..n {
             let (a, b) = (bed_start[i] as usize, bed_start[i + 1] as usize);
             bed_key[a..b].sort_unstable();
-            for e in a..b {
-                let k = bed_key[e];
+            for &k in &bed_key[a..b] {
                 let c = self.bed.pos[k as usize];
+                let hist = if has_history {
+                    old_bed.get(&(self.id[i], k)).copied().unwrap_or(fresh)
+                } else {
+                    fresh
+                };
                 bed_list.push(BedEntry {
                     centre: c + shift_of(self.pos[i] - c),
                     radius: self.bed.radius[k as usize],
+                    hist,
                 });
-                if let Some(h) = old_bed.get(&(self.id[i], k)) {
-                    bed_hist[e] = *h;
-                    bed_stamp[e] = live;
-                }
             }
         }
         // Particle lists: each pair once, under its lower index; the force loop applies the
         // reaction to the partner after the parallel part, in a fixed order.
         let mut pp_start = vec![0u32; n + 1];
-        let (mut pp_list, mut pp_key, mut pp_hist, mut pp_stamp) =
-            (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+        let (mut pp_list, mut pp_key) = (Vec::new(), Vec::new());
         if PP {
             for &(i, j) in pairs.mobile {
                 pp_start[i.min(j) as usize + 1] += 1;
@@ -772,10 +762,6 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
             }
             pp_list.reserve(np);
             pp_key.reserve(np);
-            if has_history {
-                pp_hist = vec![ContactHistory::default(); np];
-                pp_stamp = vec![u64::MAX; np];
-            }
             for i in 0..n {
                 let (a, b) = (pp_start[i] as usize, pp_start[i + 1] as usize);
                 partner[a..b].sort_unstable();
@@ -790,34 +776,30 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
                             self.id[i], key
                         )));
                     }
+                    let id = self.id[i];
+                    let hist = if has_history {
+                        old_pp
+                            .get(&(id.min(key), id.max(key)))
+                            .copied()
+                            .unwrap_or(fresh)
+                    } else {
+                        fresh
+                    };
                     pp_list.push(PpEntry {
                         j,
                         shift: ((ky + SHIFT_RANGE) * SHIFT_SIDE + kx + SHIFT_RANGE) as u32,
+                        hist,
                     });
                     pp_key.push(key);
-                    let id = self.id[i];
-                    if let Some(h) = old_pp.get(&(id.min(key), id.max(key))) {
-                        pp_hist[e] = *h;
-                        pp_stamp[e] = live;
-                    }
                 }
             }
-        }
-        if !has_history {
-            // Zero-sized histories: the vectors cost nothing but keep the chunk split uniform.
-            bed_hist = vec![ContactHistory::default(); nb];
-            pp_hist = vec![ContactHistory::default(); pp_list.len()];
         }
         self.bed_start = bed_start;
         self.bed_list = bed_list;
         self.bed_key = bed_key;
-        self.bed_hist = bed_hist;
-        self.bed_stamp = bed_stamp;
         self.pp_start = pp_start;
         self.pp_list = pp_list;
         self.pp_key = pp_key;
-        self.pp_hist = pp_hist;
-        self.pp_stamp = pp_stamp;
         self.list_owner.clone_from(&self.id);
         self.ref_pos.clone_from(&self.pos);
         self.lists_valid = true;
@@ -826,11 +808,10 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
 
     fn forces(&mut self) {
         let n = self.pos.len();
-        let has_history = PairLaw::<N, T>::HAS_HISTORY;
+        let (nb_total, np_total) = (self.bed_list.len(), self.pp_list.len());
         let ctx = Ctx {
             laws: &self.laws,
             dt: self.cfg.dt,
-            step: self.step,
             gravity: self.gravity,
             pos: &self.pos,
             vel: &self.vel,
@@ -838,15 +819,12 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
             radius: &self.radius,
             mass: &self.mass,
             bed_start: &self.bed_start,
-            bed_list: &self.bed_list,
             shifts: &self.shifts,
             pp_start: &self.pp_start,
-            pp_list: &self.pp_list,
         };
         let mut jobs = Vec::with_capacity(n.div_ceil(CHUNK));
         let (mut acc, mut alpha) = (&mut self.acc[..], &mut self.alpha[..]);
-        let (mut bh, mut ph) = (&mut self.bed_hist[..], &mut self.pp_hist[..]);
-        let (mut bs, mut ps) = (&mut self.bed_stamp[..], &mut self.pp_stamp[..]);
+        let (mut bl, mut pl) = (&mut self.bed_list[..], &mut self.pp_list[..]);
         let mut a = 0;
         while a < n {
             let b = (a + CHUNK).min(n);
@@ -855,28 +833,22 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
             let (y, rest) = alpha.split_at_mut(if I::ROTATION { b - a } else { 0 });
             alpha = rest;
             let nb = (ctx.bed_start[b] - ctx.bed_start[a]) as usize;
-            let (z, rest) = bh.split_at_mut(nb);
-            bh = rest;
-            let (zs, rest) = bs.split_at_mut(if has_history { nb } else { 0 });
-            bs = rest;
+            let (z, rest) = bl.split_at_mut(nb);
+            bl = rest;
             let np = if PP {
                 (ctx.pp_start[b] - ctx.pp_start[a]) as usize
             } else {
                 0
             };
-            let (w, rest) = ph.split_at_mut(np);
-            ph = rest;
-            let (ws, rest) = ps.split_at_mut(if has_history { np } else { 0 });
-            ps = rest;
+            let (w, rest) = pl.split_at_mut(np);
+            pl = rest;
             jobs.push(Job {
                 a,
                 b,
                 acc: x,
                 alpha: y,
-                bed_hist: z,
-                bed_stamp: zs,
-                pp_hist: w,
-                pp_stamp: ws,
+                bed: z,
+                pp: w,
             });
             a = b;
         }
@@ -904,7 +876,7 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
             self.stats.pp_contacts += r.stats.pp;
             self.stats.max_overlap_ratio = self.stats.max_overlap_ratio.max(r.stats.max_ov);
         }
-        self.stats.candidates += (self.bed_list.len() + self.pp_list.len()) as u64;
+        self.stats.candidates += (nb_total + np_total) as u64;
     }
 
     /// One pass after `correct`: first passage, exit plane, box top, and the Verlet
@@ -1123,20 +1095,12 @@ fn permuted<T: Copy>(v: Vec<T>, order: &[usize]) -> Vec<T> {
     order.iter().map(|&i| v[i]).collect()
 }
 
-/// Takes the history of a touching entry: the stored one if it was advanced at the previous
-/// step (the contact continues), a fresh one otherwise (a new contact).
+/// Ends a contact that no longer overlaps: its history goes back to the default, the state
+/// of a new contact (a write only at separation; nothing at all without friction).
 #[inline]
-fn touch<H: Copy + Default>(hist: &mut H, stamp: &mut u64, step: u64, has_history: bool) -> H {
-    if has_history {
-        let h = if *stamp == step.wrapping_sub(1) {
-            *hist
-        } else {
-            H::default()
-        };
-        *stamp = step;
-        h
-    } else {
-        H::default()
+fn separate<H: Copy + Default + PartialEq>(hist: &mut H, has_history: bool) {
+    if has_history && *hist != H::default() {
+        *hist = H::default();
     }
 }
 
@@ -1165,15 +1129,9 @@ fn kernel<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool>(
         let mut f = DVec3::ZERO;
         let mut tq = DVec3::ZERO;
         let (e0, e1) = (ctx.bed_start[i] as usize, ctx.bed_start[i + 1] as usize);
-        for e in e0..e1 {
-            let ent = ctx.bed_list[e];
+        for ent in &mut job.bed[e0 - bed_base..e1 - bed_base] {
             if let Some(frame) = Frame::sphere_sphere(p - ent.centre, r, ent.radius) {
-                let k = e - bed_base;
-                let mut h = if has_history {
-                    touch(&mut job.bed_hist[k], &mut job.bed_stamp[k], ctx.step, true)
-                } else {
-                    ContactHistory::default()
-                };
+                let mut h = ent.hist;
                 let eff = Effective::sphere_fixed_sphere(m, r, ent.radius);
                 let motion = Motion {
                     v_ij: v,
@@ -1182,7 +1140,7 @@ fn kernel<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool>(
                 };
                 let cf = ctx.laws.pg.force(&frame, &motion, &eff, ctx.dt, &mut h);
                 if has_history {
-                    job.bed_hist[k] = h;
+                    ent.hist = h;
                 }
                 f += cf.force;
                 if rot {
@@ -1190,22 +1148,18 @@ fn kernel<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool>(
                 }
                 st.pg += 1;
                 st.max_ov = st.max_ov.max(frame.overlap / (2.0 * r));
+            } else {
+                separate(&mut ent.hist, has_history);
             }
         }
         if PP {
             let (e0, e1) = (ctx.pp_start[i] as usize, ctx.pp_start[i + 1] as usize);
-            for e in e0..e1 {
-                let ent = ctx.pp_list[e];
+            for ent in &mut job.pp[e0 - pp_base..e1 - pp_base] {
                 let j = ent.j as usize;
                 let rj = ctx.radius[j];
                 let rij = p - (ctx.pos[j] + ctx.shifts[ent.shift as usize]);
                 if let Some(frame) = Frame::sphere_sphere(rij, r, rj) {
-                    let k = e - pp_base;
-                    let mut h = if has_history {
-                        touch(&mut job.pp_hist[k], &mut job.pp_stamp[k], ctx.step, true)
-                    } else {
-                        ContactHistory::default()
-                    };
+                    let mut h = ent.hist;
                     let mj = ctx.mass[j];
                     let eff = Effective::sphere_sphere(m, mj, r, rj);
                     let motion = Motion {
@@ -1219,7 +1173,7 @@ fn kernel<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool>(
                     };
                     let cf = ctx.laws.pp.force(&frame, &motion, &eff, ctx.dt, &mut h);
                     if has_history {
-                        job.pp_hist[k] = h;
+                        ent.hist = h;
                     }
                     f += cf.force;
                     let dw = if rot {
@@ -1231,6 +1185,8 @@ fn kernel<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool>(
                     reactions.push((ent.j, -cf.force / mj, dw));
                     st.pp += 2;
                     st.max_ov = st.max_ov.max(frame.overlap / (2.0 * r.min(rj)));
+                } else {
+                    separate(&mut ent.hist, has_history);
                 }
             }
         }
