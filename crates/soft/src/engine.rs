@@ -938,7 +938,7 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
             let mut all = !self.pos.is_empty();
             for i in 0..self.pos.len() {
                 let moved = (self.pos[i] - self.rest_ref[i]).length_squared();
-                if !(moved <= reach * reach) || self.rest_since[i].is_nan() {
+                if moved > reach * reach || moved.is_nan() || self.rest_since[i].is_nan() {
                     self.rest_ref[i] = self.pos[i];
                     self.rest_since[i] = time;
                 }
