@@ -245,6 +245,11 @@ impl<const K: usize, const ROT: bool> Integrator for Gear<K, ROT> {
         self.qr.clear();
     }
 
+    fn permute(&mut self, order: &[usize]) {
+        crate::gather(&mut self.q, order);
+        crate::gather(&mut self.qr, order);
+    }
+
     fn save(&self) -> Self {
         self.clone()
     }

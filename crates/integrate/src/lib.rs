@@ -143,6 +143,14 @@ pub fn check_time_step(dt: f64, t_c: f64) -> Result<(), IntegrateError> {
 }
 
 /// Checks that a rotation column has the length `ROTATION` implies (`n`, or 0 without rotation).
+/// `v` reordered so that `v[k]` becomes the old `v[order[k]]`; an empty column (rotation off)
+/// stays empty.
+pub(crate) fn gather<T: Copy>(v: &mut Vec<T>, order: &[usize]) {
+    if !v.is_empty() {
+        *v = order.iter().map(|&i| v[i]).collect();
+    }
+}
+
 pub(crate) fn check_columns<I: Integrator>(
     column: &'static str,
     n: usize,
@@ -235,6 +243,11 @@ pub trait Integrator: Clone {
 
     /// Drops all particles.
     fn clear(&mut self);
+
+    /// Reorders the particles like the engine's columns: new index `k` holds old particle
+    /// `order[k]` (`order` is a permutation of `0..len`; the engine sorts particles along a
+    /// space-filling curve for memory locality). Between steps only.
+    fn permute(&mut self, order: &[usize]);
 
     /// Exports the complete state (see the trait docs), between steps.
     fn save(&self) -> Self::Saved;

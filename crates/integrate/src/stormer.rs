@@ -124,6 +124,11 @@ impl<const ROT: bool> Integrator for Stormer<ROT> {
         self.dtheta.clear();
     }
 
+    fn permute(&mut self, order: &[usize]) {
+        crate::gather(&mut self.disp, order);
+        crate::gather(&mut self.dtheta, order);
+    }
+
     fn save(&self) -> Self {
         self.clone()
     }

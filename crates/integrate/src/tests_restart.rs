@@ -79,6 +79,12 @@ fn force(x: DVec3, v: DVec3, w: Option<DVec3>, k: usize) -> (DVec3, DVec3) {
 }
 
 fn run<I: Integrator>(integ: &mut I, c: &mut Cols, steps: usize, dt: f64) {
+    let tags: Vec<usize> = (0..c.acc.len()).collect();
+    run_tagged(integ, c, &tags, steps, dt);
+}
+
+/// [`run`] where particle `i` is the one first created as `tags[i]` (for its force).
+fn run_tagged<I: Integrator>(integ: &mut I, c: &mut Cols, tags: &[usize], steps: usize, dt: f64) {
     for _ in 0..steps {
         let mut st = State {
             pos: &mut c.pos,
@@ -87,7 +93,7 @@ fn run<I: Integrator>(integ: &mut I, c: &mut Cols, steps: usize, dt: f64) {
         };
         integ.predict(&mut st, dt);
         for i in 0..c.acc.len() {
-            let (a, al) = force(st.pos[i], st.vel[i], st.omega.get(i).copied(), i);
+            let (a, al) = force(st.pos[i], st.vel[i], st.omega.get(i).copied(), tags[i]);
             c.acc[i] = a;
             c.alpha[i] = al;
         }
@@ -222,4 +228,59 @@ fn load_rejects_state_of_another_shape() {
         .unwrap_err()
         .to_string();
     assert!(msg.contains("scale dt = NaN s"), "{msg}");
+}
+
+/// Permuting the particles between steps (integrator and columns alike) and stepping on gives
+/// the permuted uninterrupted run, bit for bit.
+fn permute_commutes<I: Integrator + Default>() {
+    let dt = 0.01;
+    let mut c = Cols::new(I::ROTATION);
+    let mut a = I::default();
+    for i in 0..c.acc.len() {
+        a.push(c.acc[i], c.alpha[i]);
+    }
+    run(&mut a, &mut c, 50, dt);
+    let order = [3usize, 0, 5, 1, 4, 2];
+    let pick = |v: &Vec<DVec3>| -> Vec<DVec3> {
+        if v.is_empty() {
+            Vec::new()
+        } else {
+            order.iter().map(|&i| v[i]).collect()
+        }
+    };
+    let mut cb = Cols {
+        pos: pick(&c.pos),
+        vel: pick(&c.vel),
+        omega: pick(&c.omega),
+        acc: pick(&c.acc),
+        alpha: pick(&c.alpha),
+    };
+    let mut b = a.clone();
+    b.permute(&order);
+    run(&mut a, &mut c, 60, dt);
+    run_tagged(&mut b, &mut cb, &order, 60, dt);
+    let expect = Cols {
+        pos: pick(&c.pos),
+        vel: pick(&c.vel),
+        omega: pick(&c.omega),
+        acc: pick(&c.acc),
+        alpha: pick(&c.alpha),
+    };
+    assert_eq!(
+        expect.bits(),
+        cb.bits(),
+        "{} rotation {}",
+        I::NAME,
+        I::ROTATION
+    );
+}
+
+#[test]
+fn permuting_between_steps_commutes_with_stepping() {
+    permute_commutes::<Stormer<false>>();
+    permute_commutes::<Stormer<true>>();
+    permute_commutes::<VelocityVerlet<HalfStep, true>>();
+    permute_commutes::<VelocityVerlet<FullStep, false>>();
+    permute_commutes::<Gear<4, true>>();
+    permute_commutes::<Gear<6, false>>();
 }

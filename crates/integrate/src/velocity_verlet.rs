@@ -121,6 +121,11 @@ impl<E: VelocityEstimate, const ROT: bool> Integrator for VelocityVerlet<E, ROT>
         self.alpha.clear();
     }
 
+    fn permute(&mut self, order: &[usize]) {
+        crate::gather(&mut self.acc, order);
+        crate::gather(&mut self.alpha, order);
+    }
+
     fn save(&self) -> Self {
         self.clone()
     }

@@ -37,6 +37,9 @@ use tamis_broadphase::{Method, NeighbourSearch, SearchConfig};
 /// not depend on the number of threads.
 pub const CHUNK: usize = 256;
 
+/// Verlet-list rebuilds between two re-sorts of the particles along the Morton curve.
+pub const RESORT_EVERY: u64 = 8;
+
 /// The pair laws of the two contact classes (thesis §3.5.3: k_npg, e_pg and k_npp, e_pp).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ClassLaws<N: NormalLaw, T: TangentialLaw> {
@@ -68,6 +71,8 @@ pub struct RunStats {
     pub particle_steps: u64,
     /// Verlet-list rebuilds.
     pub rebuilds: u64,
+    /// Re-sorts of the particles along the Morton curve (every [`RESORT_EVERY`] rebuilds).
+    pub resorts: u64,
     /// Σ over steps of touching particle–grain contacts.
     pub pg_contacts: u64,
     /// Σ over steps of touching particle–particle contacts (each pair counted from both sides).
@@ -610,6 +615,17 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
     }
 
     fn check_lists(&mut self) -> Result<(), SoftError> {
+        let refile = self.search_exact || !self.lists_valid;
+        // Re-sort along the space-filling curve every few rebuilds (the particles drift apart
+        // in memory as they mix); the lists are re-filed just after, so nothing else changes.
+        let every = if self.search_exact {
+            1000
+        } else {
+            RESORT_EVERY
+        };
+        if refile && self.stats.rebuilds > 0 && self.stats.rebuilds % every == 0 {
+            self.resort();
+        }
         if self.search_exact {
             // Exact methods re-find the candidates at every step.
             self.search
@@ -625,6 +641,34 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
             self.rebuild()?;
         }
         Ok(())
+    }
+
+    /// Reorders every per-particle column (and the integrator's state) along the Morton
+    /// curve of the current positions. Only before a re-filing of the lists: the old lists are
+    /// read through `list_owner` and the ids, never through the new indices.
+    fn resort(&mut self) {
+        let rmax = self.radius.iter().fold(0.0_f64, |a, &r| a.max(r));
+        let order = spatial_order(&self.domain, &self.pos, 2.0 * rmax + self.cfg.skin);
+        if order.iter().enumerate().all(|(k, &i)| k == i) {
+            return;
+        }
+        let p = |v: &mut Vec<DVec3>| *v = permuted(std::mem::take(v), &order);
+        p(&mut self.pos);
+        p(&mut self.vel);
+        p(&mut self.acc);
+        p(&mut self.rest_ref);
+        if I::ROTATION {
+            p(&mut self.omega);
+            p(&mut self.alpha);
+        }
+        self.id = permuted(std::mem::take(&mut self.id), &order);
+        self.radius = permuted(std::mem::take(&mut self.radius), &order);
+        self.mass = permuted(std::mem::take(&mut self.mass), &order);
+        self.material = permuted(std::mem::take(&mut self.material), &order);
+        self.passed = permuted(std::mem::take(&mut self.passed), &order);
+        self.rest_since = permuted(std::mem::take(&mut self.rest_since), &order);
+        self.integ.permute(&order);
+        self.stats.resorts += 1;
     }
 
     /// Rebuilds the neighbour search's own structure at the current positions (after a

@@ -122,6 +122,7 @@ fn same_state(a: &FrictionEngine, b: &FrictionEngine) {
 fn restart_reproduces_the_uninterrupted_run_bit_for_bit() {
     let mut a = friction_engine(600, 1);
     a.run_steps(4000).unwrap();
+    let resorts_at_checkpoint = a.stats().resorts;
     let bytes = a.checkpoint().unwrap();
     a.run_steps(6000).unwrap();
     let mut b = FrictionEngine::restore(
@@ -135,6 +136,8 @@ fn restart_reproduces_the_uninterrupted_run_bit_for_bit() {
     // The run must have exercised contacts with tangential history, so the test means something.
     assert!(a.stats().pg_contacts > 1000, "{:?}", a.stats());
     assert!(a.stats().pp_contacts > 100, "{:?}", a.stats());
+    // ... and re-sorts of the particles on both sides of the checkpoint.
+    assert!(a.stats().resorts > resorts_at_checkpoint, "{:?}", a.stats());
     same_state(&a, &b);
     // A checkpoint of another engine type is refused with a message naming both.
     let e =
