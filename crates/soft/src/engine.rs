@@ -623,7 +623,7 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
         } else {
             RESORT_EVERY
         };
-        if refile && self.stats.rebuilds > 0 && self.stats.rebuilds % every == 0 {
+        if refile && self.stats.rebuilds > 0 && self.stats.rebuilds.is_multiple_of(every) {
             self.resort();
         }
         if self.search_exact {
