@@ -10,7 +10,7 @@ use crate::{
 };
 
 /// The method-specific half of an exact neighbour search.
-pub trait Binning: std::fmt::Debug + Sized {
+pub trait Binning: std::fmt::Debug + Sized + Send {
     /// Short name (benchmark tables).
     const NAME: &'static str;
 

@@ -124,7 +124,7 @@ pub enum Refresh {
 /// caller): an update with a different count rebuilds.
 ///
 /// See the [module documentation](self) for the exact guarantee on the pair lists.
-pub trait NeighbourSearch: std::fmt::Debug {
+pub trait NeighbourSearch: std::fmt::Debug + Send {
     /// Short name of the method (used in benchmark tables).
     fn name(&self) -> &'static str;
 

@@ -207,7 +207,7 @@ impl<'a> State<'a> {
 /// `correct`, storing the engine's columns alongside, and loading both into a fresh integrator
 /// and engine continues the run bit for bit (with a bit-exact format such as bincode). Neither
 /// touches the hot loop.
-pub trait Integrator: Clone {
+pub trait Integrator: Clone + Send {
     /// Short name used in reports ("stormer", "vv-half", "gear4"…).
     const NAME: &'static str;
     /// Whether the angular velocity is integrated.

@@ -25,7 +25,7 @@ use serde::{Deserialize, Serialize};
 use crate::{IntegrateError, Integrator, State, check_columns};
 
 /// Which velocity velocity Verlet exposes at force time.
-pub trait VelocityEstimate: Copy + Default + std::fmt::Debug {
+pub trait VelocityEstimate: Copy + Default + std::fmt::Debug + Send {
     /// Report name of the scheme.
     const NAME: &'static str;
     /// `true`: `v(t) + a(t) dt`; `false`: `v(t + dt/2)`.

@@ -201,6 +201,8 @@ pub struct Engine<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool>
     pub(crate) all_at_rest: bool,
     pub(crate) stats: RunStats,
     pool: Option<rayon::ThreadPool>,
+    /// Whether the current call runs on the pool's own threads ([`Engine::run_steps`]).
+    in_pool: bool,
 }
 
 /// What a finished run returns.
@@ -398,6 +400,7 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
             stats: RunStats::default(),
             cfg,
             pool,
+            in_pool: false,
         };
         e.rest_ref.clone_from(&e.pos);
         e.sample_if_due();
@@ -896,12 +899,14 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
             });
             a = b;
         }
+        let par = |jobs: Vec<Job<'_, _>>| -> Vec<ChunkOut> {
+            jobs.into_par_iter()
+                .map(|j| kernel::<N, T, I, PP>(&ctx, j))
+                .collect()
+        };
         let results: Vec<ChunkOut> = match &self.pool {
-            Some(pool) if jobs.len() > 1 => pool.install(|| {
-                jobs.into_par_iter()
-                    .map(|j| kernel::<N, T, I, PP>(&ctx, j))
-                    .collect()
-            }),
+            _ if self.in_pool && jobs.len() > 1 => par(jobs),
+            Some(pool) if jobs.len() > 1 => pool.install(|| par(jobs)),
             _ => jobs
                 .into_iter()
                 .map(|j| kernel::<N, T, I, PP>(&ctx, j))
@@ -1044,6 +1049,23 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
     /// # Errors
     /// As [`Self::step`].
     pub fn run_steps(&mut self, max_steps: u64) -> Result<StopReason, SoftError> {
+        match self.pool.take() {
+            Some(pool) => {
+                // The whole loop runs on the pool's threads: the sequential phases occupy one of
+                // its workers instead of an extra thread that idle-spinning workers would
+                // compete with for the cores (2 workers + 1 caller on 2 cores was slower than
+                // 1 thread).
+                self.in_pool = true;
+                let r = pool.install(|| self.run_steps_here(max_steps));
+                self.in_pool = false;
+                self.pool = Some(pool);
+                r
+            }
+            None => self.run_steps_here(max_steps),
+        }
+    }
+
+    fn run_steps_here(&mut self, max_steps: u64) -> Result<StopReason, SoftError> {
         for _ in 0..max_steps {
             if let Some(r) = self.stop_reason() {
                 return Ok(r);
