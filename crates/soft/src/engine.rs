@@ -770,7 +770,15 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
             bed_key[fill[i as usize] as usize] = k;
             fill[i as usize] += 1;
         }
-        let mut bed_list = Vec::with_capacity(nb);
+        // The old lists' buffers are reused (their histories are in the maps now), so a
+        // rebuild never holds two generations of lists at once.
+        let mut bed_list = std::mem::take(&mut self.bed_list);
+        bed_list.clear();
+        bed_list.reserve(nb);
+        let mut pp_list = std::mem::take(&mut self.pp_list);
+        pp_list.clear();
+        let mut pp_key = std::mem::take(&mut self.pp_key);
+        pp_key.clear();
         for i in 0..n {
             let (a, b) = (bed_start[i] as usize, bed_start[i + 1] as usize);
             bed_key[a..b].sort_unstable();
@@ -791,7 +799,6 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
         // Particle lists: each pair once, under its lower index; the force loop applies the
         // reaction to the partner after the parallel part, in a fixed order.
         let mut pp_start = vec![0u32; n + 1];
-        let (mut pp_list, mut pp_key) = (Vec::new(), Vec::new());
         if PP {
             for &(i, j) in pairs.mobile {
                 pp_start[i.min(j) as usize + 1] += 1;
@@ -818,6 +825,13 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
                     let kx = (sh.x / lengths.x).round() as i32;
                     let ky = (sh.y / lengths.y).round() as i32;
                     if kx.abs() > SHIFT_RANGE || ky.abs() > SHIFT_RANGE {
+                        // Leave consistent (empty) lists behind: the step fails, nothing reads
+                        // a half-built list.
+                        self.bed_start = vec![0; n + 1];
+                        self.pp_start = vec![0; n + 1];
+                        self.bed_key.clear();
+                        self.list_owner.clone_from(&self.id);
+                        self.lists_valid = false;
                         return Err(SoftError::Unsupported(format!(
                             "particles id {} and {} are neighbours {kx} x {ky} periods apart in unwrapped coordinates (at most {SHIFT_RANGE})",
                             self.id[i], key
