@@ -9,79 +9,18 @@ use tamis_core::{Bed, DVec3, Domain, Material, MaterialTable, PairProps, Particl
 use tamis_integrate::{HalfStep, VelocityVerlet};
 use tamis_soft::{ClassLaws, Engine, SoftConfig, SoftError, StopReason};
 
-const D: f64 = 0.016;
-const R: f64 = 0.0008;
+mod common;
+use common::{D, Lattice, R, friction_laws, lattice_scene, mass};
 
-/// A 5 D × 5 D Powell bed two grains deep, and `n` particles in a loose cube just above it,
-/// falling at 1 m/s.
+/// The loose lattice (spacing 2.4 r) falling at 1 m/s.
 fn scene(n: usize, rotation: bool) -> System {
-    let l = 5.0 * D;
-    let pk = tamis_packing::generate(
-        &tamis_packing::PowellParams::new(300, D, (l, l))
-            .with_seed(3)
-            .with_max_height(2.0 * D),
-    )
-    .unwrap();
-    let bed: Bed = pk.to_bed(0);
-    let top = bed.top().unwrap();
-    let domain = Domain::laterally_periodic(l, l, top + 4.0 * D).unwrap();
-    let materials = MaterialTable::new(
-        vec![Material::glass(), Material::steel()],
-        PairProps::smooth(0.9),
-    )
-    .unwrap();
-    let mut p = Particles::new(rotation);
-    let side = (n as f64).cbrt().ceil() as usize + 2;
-    let m = Material::steel().sphere_mass(R);
-    // A loose lattice (spacing 2.4 r) reaching down into the top of the bed; sites that would
-    // overlap a grain are skipped.
-    let mut k = 0;
-    'fill: for z in 0..4 * side {
-        for y in 0..side {
-            for x in 0..side {
-                if k == n {
-                    break 'fill;
-                }
-                let c = DVec3::new(
-                    0.5 * l + (x as f64 - 0.5 * side as f64) * 2.4 * R + 0.05 * R * (k % 3) as f64,
-                    0.5 * l + (y as f64 - 0.5 * side as f64) * 2.4 * R,
-                    top - 0.4 * D + z as f64 * 2.4 * R,
-                );
-                let clear = (0..bed.len())
-                    .all(|g| domain.delta(c, bed.pos[g]).length() > bed.radius[g] + R + 0.2e-3);
-                if clear {
-                    p.push(k as u32, c, DVec3::new(0.0, 0.0, -1.0), R, m, 1);
-                    k += 1;
-                }
-            }
-        }
-    }
-    assert_eq!(k, n);
-    System {
-        domain,
-        materials,
-        bed,
-        particles: p,
-        time: 0.0,
-    }
-}
-
-fn mass() -> f64 {
-    Material::steel().sphere_mass(R)
-}
-
-fn friction_laws() -> ClassLaws<LsdNoAttraction, CundallStrack> {
-    let m = mass();
-    let law = |k: f64, e: f64, m_ij: f64| {
-        PairLaw::new(
-            LsdNoAttraction::from_restitution(e, k, m_ij, Targeting::Exact).unwrap(),
-            CundallStrack::new(2.0 / 7.0 * k, 0.3).unwrap(),
-        )
+    let lat = Lattice {
+        spacing_over_r: 2.4,
+        clearance: 0.2e-3,
+        velocity: |_| DVec3::new(0.0, 0.0, -1.0),
+        spin: |_| DVec3::ZERO,
     };
-    ClassLaws {
-        pg: law(2e5, 0.84, m),
-        pp: law(5e5, 0.99, 0.5 * m),
-    }
+    lattice_scene(n, rotation, &lat)
 }
 
 fn cfg(threads: usize) -> SoftConfig {

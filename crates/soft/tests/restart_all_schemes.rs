@@ -3,88 +3,27 @@
 //! uninterrupted and N/2 + checkpoint + restore + N/2, must end bit for bit in the same state.
 
 use tamis_broadphase::Method;
-use tamis_contact::{CundallStrack, LsdNoAttraction, PairLaw, derive::Targeting};
-use tamis_core::{
-    Bed, DVec3, Domain, Material, MaterialTable, Observations, PairProps, Particles, System,
-};
+use tamis_contact::{CundallStrack, LsdNoAttraction};
+use tamis_core::{DVec3, Observations, System};
 use tamis_integrate::{Integrator, Scheme, SchemeVisitor, with_scheme};
-use tamis_soft::{ClassLaws, Engine, SoftConfig, StopReason};
+use tamis_soft::{Engine, SoftConfig, StopReason};
 
-const D: f64 = 0.016;
-const R: f64 = 0.0008;
+mod common;
+use common::{D, Lattice, R, friction_laws as laws, lattice_scene};
+
 /// Steps of the uninterrupted run; the checkpoint is taken half-way.
 const STEPS: u64 = 2400;
 
-/// A 5 D × 5 D Powell bed two grains deep and `n` particles on a tight lattice reaching into
-/// its top, falling at 1 m/s with a spin, so that contacts with the bed and between particles
-/// start early.
+/// `n` particles on a tight lattice (spacing 2.1 r) reaching into the bed's top, falling at 1
+/// or 1.5 m/s with a spin, so that contacts with the bed and between particles start early.
 fn scene(n: usize) -> System {
-    let l = 5.0 * D;
-    let pk = tamis_packing::generate(
-        &tamis_packing::PowellParams::new(300, D, (l, l))
-            .with_seed(3)
-            .with_max_height(2.0 * D),
-    )
-    .unwrap();
-    let bed: Bed = pk.to_bed(0);
-    let top = bed.top().unwrap();
-    let domain = Domain::laterally_periodic(l, l, top + 4.0 * D).unwrap();
-    let materials = MaterialTable::new(
-        vec![Material::glass(), Material::steel()],
-        PairProps::smooth(0.9),
-    )
-    .unwrap();
-    let mut p = Particles::new(true);
-    let side = (n as f64).cbrt().ceil() as usize + 2;
-    let m = Material::steel().sphere_mass(R);
-    let mut k = 0;
-    'fill: for z in 0..4 * side {
-        for y in 0..side {
-            for x in 0..side {
-                if k == n {
-                    break 'fill;
-                }
-                let c = DVec3::new(
-                    0.5 * l + (x as f64 - 0.5 * side as f64) * 2.1 * R + 0.05 * R * (k % 3) as f64,
-                    0.5 * l + (y as f64 - 0.5 * side as f64) * 2.1 * R,
-                    top - 0.4 * D + z as f64 * 2.1 * R,
-                );
-                let clear = (0..bed.len())
-                    .all(|g| domain.delta(c, bed.pos[g]).length() > bed.radius[g] + R + 0.1e-3);
-                if clear {
-                    // Alternate speeds so that particles catch up with each other.
-                    let v = DVec3::new(0.0, 0.0, -1.0 - 0.5 * (k % 2) as f64);
-                    p.push(k as u32, c, v, R, m, 1);
-                    if let Some(w) = p.omega.as_mut() {
-                        w[k] = DVec3::new(50.0, -30.0 * (k % 5) as f64, 10.0);
-                    }
-                    k += 1;
-                }
-            }
-        }
-    }
-    assert_eq!(k, n);
-    System {
-        domain,
-        materials,
-        bed,
-        particles: p,
-        time: 0.0,
-    }
-}
-
-fn laws() -> ClassLaws<LsdNoAttraction, CundallStrack> {
-    let m = Material::steel().sphere_mass(R);
-    let law = |k: f64, e: f64, m_ij: f64| {
-        PairLaw::new(
-            LsdNoAttraction::from_restitution(e, k, m_ij, Targeting::Exact).unwrap(),
-            CundallStrack::new(2.0 / 7.0 * k, 0.3).unwrap(),
-        )
+    let lat = Lattice {
+        spacing_over_r: 2.1,
+        clearance: 0.1e-3,
+        velocity: |k| DVec3::new(0.0, 0.0, -1.0 - 0.5 * (k % 2) as f64),
+        spin: |k| DVec3::new(50.0, -30.0 * (k % 5) as f64, 10.0),
     };
-    ClassLaws {
-        pg: law(2e5, 0.84, m),
-        pp: law(5e5, 0.99, 0.5 * m),
-    }
+    lattice_scene(n, true, &lat)
 }
 
 fn cfg() -> SoftConfig {
