@@ -580,33 +580,39 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
     /// [`SoftError::NotFinite`] when a state becomes non-finite.
     pub fn step(&mut self) -> Result<(), SoftError> {
         let dt = self.cfg.dt;
+        // On the pool with several threads, an idle worker spins through the sequential phases
+        // so that it is awake for the parallel force loop (rayon puts it to sleep otherwise,
+        // and waking it at every step cost more than the split saved).
+        let warm = self.in_pool && self.cfg.threads > 1;
         let t_a = Instant::now();
-        {
+        let (t_b, lists) = with_warm(warm, || {
             let mut st = State {
                 pos: &mut self.pos,
                 vel: &mut self.vel,
                 omega: &mut self.omega,
             };
             self.integ.predict(&mut st, dt);
-        }
-        let t_b = Instant::now();
-        self.check_lists()?;
+            let t_b = Instant::now();
+            (t_b, self.check_lists())
+        });
+        lists?;
         let t_c = Instant::now();
         self.forces();
         let t_d = Instant::now();
-        {
+        let (t_e, observed) = with_warm(warm, || {
             let mut st = State {
                 pos: &mut self.pos,
                 vel: &mut self.vel,
                 omega: &mut self.omega,
             };
             self.integ.correct(&mut st, &self.acc, &self.alpha, dt);
-        }
-        let t_e = Instant::now();
-        self.stats.steps += 1;
-        self.stats.particle_steps += self.len() as u64;
-        self.step += 1;
-        self.observe()?;
+            let t_e = Instant::now();
+            self.stats.steps += 1;
+            self.stats.particle_steps += self.len() as u64;
+            self.step += 1;
+            (t_e, self.observe())
+        });
+        observed?;
         let t_f = Instant::now();
         let s = &mut self.stats;
         s.t_predict += (t_b - t_a).as_secs_f64();
@@ -1141,6 +1147,28 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
             },
         })
     }
+}
+
+/// Runs `f`; with `warm`, on a rayon pool, lets another worker spin until `f` is done (it runs
+/// nothing else: if no worker takes the spinner, this thread finds the flag set and returns).
+fn with_warm<R: Send>(warm: bool, f: impl FnOnce() -> R + Send) -> R {
+    if !warm {
+        return f();
+    }
+    let done = std::sync::atomic::AtomicBool::new(false);
+    let (r, ()) = rayon::join(
+        || {
+            let r = f();
+            done.store(true, std::sync::atomic::Ordering::Release);
+            r
+        },
+        || {
+            while !done.load(std::sync::atomic::Ordering::Acquire) {
+                std::hint::spin_loop();
+            }
+        },
+    );
+    r
 }
 
 /// Indices of `pos` sorted along a Morton (Z-order) curve over cells of side `cell` of the
