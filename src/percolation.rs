@@ -155,11 +155,15 @@ pub fn analyse(
     }
 }
 
-struct WithProgress {
-    every_steps: u64,
+/// Runs an engine in chunks of `every` steps, at most `budget` steps in all (then the outcome
+/// stops with `StepBudget`), printing a progress line after each chunk with `progress`.
+struct Chunked {
+    every: u64,
+    budget: u64,
+    progress: bool,
 }
 
-impl tamis_soft::EngineVisitor for WithProgress {
+impl tamis_soft::EngineVisitor for Chunked {
     type Output = SoftOutcome;
     fn visit<
         N: tamis_contact::NormalLaw,
@@ -170,19 +174,24 @@ impl tamis_soft::EngineVisitor for WithProgress {
         self,
         mut engine: tamis_soft::Engine<N, T, I, PP>,
     ) -> Result<SoftOutcome, SoftError> {
+        let mut left = self.budget;
         loop {
-            let r = engine.run_steps(self.every_steps)?;
-            if r != tamis_soft::StopReason::StepBudget {
+            let n = self.every.min(left);
+            let r = engine.run_steps(n)?;
+            left -= n;
+            if r != tamis_soft::StopReason::StepBudget || left == 0 {
                 return engine.finish(r);
             }
-            let o = engine.observations();
-            eprintln!(
-                "t = {:.3} s: {} inside, {} exited, {:.1} ns/particle-step",
-                engine.time(),
-                engine.len(),
-                o.exits.len(),
-                engine.stats().ns_per_particle_step()
-            );
+            if self.progress {
+                let o = engine.observations();
+                eprintln!(
+                    "t = {:.3} s: {} inside, {} exited, {:.1} ns/particle-step",
+                    engine.time(),
+                    engine.len(),
+                    o.exits.len(),
+                    engine.stats().ns_per_particle_step()
+                );
+            }
         }
     }
 }
@@ -202,11 +211,21 @@ pub fn run_soft_progress(
             built.system.clone(),
             &built.choice,
             built.config,
-            WithProgress { every_steps },
+            Chunked {
+                every: every_steps,
+                budget: u64::MAX,
+                progress: true,
+            },
         )?
     } else {
         tamis_soft::run(built.system.clone(), &built.choice, built.config)?
     };
+    Ok(summarise_soft(built, out))
+}
+
+/// The soft engine's outcome with its summary (the particles still inside and not trapped
+/// count as `inside`).
+fn summarise_soft(built: &BuiltScene, out: SoftOutcome) -> (SoftOutcome, Summary) {
     let inside = out.system.particles.len() - out.observations.trapped.len();
     let s = analyse(
         "soft",
@@ -218,7 +237,7 @@ pub fn run_soft_progress(
         built.config.dt,
         out.system.time,
     );
-    Ok((out, s))
+    (out, s)
 }
 
 /// Runs a built scene with the soft-sphere engine to its stop rule and summarises it.
@@ -261,24 +280,6 @@ pub fn run_event(built: &BuiltScene) -> Result<Summary, String> {
     ))
 }
 
-struct FixedSteps(u64);
-
-impl tamis_soft::EngineVisitor for FixedSteps {
-    type Output = SoftOutcome;
-    fn visit<
-        N: tamis_contact::NormalLaw,
-        T: tamis_contact::TangentialLaw,
-        I: tamis_integrate::Integrator,
-        const PP: bool,
-    >(
-        self,
-        mut engine: tamis_soft::Engine<N, T, I, PP>,
-    ) -> Result<SoftOutcome, SoftError> {
-        let stop = engine.run_steps(self.0)?;
-        engine.finish(stop)
-    }
-}
-
 /// Runs a built scene for at most `steps` time steps (or to its stop rule) and summarises it:
 /// the timing mode of the side-by-side comparison with the peers.
 ///
@@ -289,20 +290,13 @@ pub fn run_soft_steps(built: &BuiltScene, steps: u64) -> Result<(SoftOutcome, Su
         built.system.clone(),
         &built.choice,
         built.config,
-        FixedSteps(steps),
+        Chunked {
+            every: steps,
+            budget: steps,
+            progress: false,
+        },
     )?;
-    let inside = out.system.particles.len() - out.observations.trapped.len();
-    let s = analyse(
-        "soft",
-        built,
-        &out.observations,
-        inside,
-        format!("{:?}", out.stop),
-        &out.stats,
-        built.config.dt,
-        out.system.time,
-    );
-    Ok((out, s))
+    Ok(summarise_soft(built, out))
 }
 
 /// The peers' scene (`shared/peers/scenes/params.lmp`) on a data file: LSD as printed with
