@@ -247,6 +247,10 @@ pub trait Integrator: Clone + Send {
     /// Reorders the particles like the engine's columns: new index `k` holds old particle
     /// `order[k]` (`order` is a permutation of `0..len`; the engine sorts particles along a
     /// space-filling curve for memory locality). Between steps only.
+    ///
+    /// # Panics
+    /// If `order` holds an index `>= len` (an engine-internal call: the engine builds `order`
+    /// by sorting its own indices, never from user input).
     fn permute(&mut self, order: &[usize]);
 
     /// Exports the complete state (see the trait docs), between steps.
