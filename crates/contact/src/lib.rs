@@ -56,12 +56,14 @@
 //! ```
 #![warn(missing_docs)]
 
+pub mod conventions;
 pub mod derive;
 pub mod error;
 pub mod frame;
 pub mod normal;
 pub mod tangential;
 
+pub use conventions::{Conventions, LeverArm, SpringRotation};
 pub use error::{ContactError, check_time_step};
 pub use frame::{Frame, Motion};
 pub use normal::{
@@ -198,6 +200,13 @@ pub trait TangentialLaw: Copy + core::fmt::Debug + Send + Sync + 'static {
         eff: &Effective,
         history: &mut Self::History,
     ) -> DVec3;
+
+    /// The same law with springs that follow the tangent plane by `rotation`; laws without a
+    /// spring history ignore it.
+    fn with_spring_rotation(self, rotation: SpringRotation) -> Self {
+        let _ = rotation;
+        self
+    }
 }
 
 /// Per-contact history of a [`PairLaw<N, T>`]: the normal and tangential slots' states.
@@ -272,6 +281,8 @@ pub struct PairLaw<N: NormalLaw, T: TangentialLaw> {
     pub normal: N,
     /// Tangential slot.
     pub tangential: T,
+    /// Lever arm to the contact point (default: the radius, thesis (3.2)).
+    pub lever_arm: LeverArm,
 }
 
 impl<N: NormalLaw> PairLaw<N, Frictionless> {
@@ -280,6 +291,7 @@ impl<N: NormalLaw> PairLaw<N, Frictionless> {
         Self {
             normal,
             tangential: Frictionless,
+            lever_arm: LeverArm::Radius,
         }
     }
 }
@@ -292,7 +304,19 @@ impl<N: NormalLaw, T: TangentialLaw> PairLaw<N, T> {
 
     /// A pair law from its two slots.
     pub fn new(normal: N, tangential: T) -> Self {
-        Self { normal, tangential }
+        Self {
+            normal,
+            tangential,
+            lever_arm: LeverArm::Radius,
+        }
+    }
+
+    /// The same law with `conventions` (lever arm here, spring rotation in the tangential
+    /// slot).
+    pub fn with_conventions(mut self, conventions: Conventions) -> Self {
+        self.lever_arm = conventions.lever_arm;
+        self.tangential = self.tangential.with_spring_rotation(conventions.spring);
+        self
     }
 
     /// Contact force and torques for a touching pair (`frame.overlap > 0`).
@@ -323,7 +347,9 @@ impl<N: NormalLaw, T: TangentialLaw> PairLaw<N, T> {
                 tangential_force: DVec3::ZERO,
             };
         }
-        let v_r = motion.v_ij - (frame.arm_i * motion.w_i + frame.arm_j * motion.w_j).cross(n);
+        let arm_i = self.lever_arm.arm(frame.arm_i, frame.overlap);
+        let arm_j = self.lever_arm.arm(frame.arm_j, frame.overlap);
+        let v_r = motion.v_ij - (arm_i * motion.w_i + arm_j * motion.w_j).cross(n);
         let v_t = v_r - v_r.dot(n) * n;
         let f_t = self
             .tangential
@@ -331,8 +357,8 @@ impl<N: NormalLaw, T: TangentialLaw> PairLaw<N, T> {
         let nxf = n.cross(f_t);
         ContactForce {
             force: f_n * n + f_t,
-            torque_i: -frame.arm_i * nxf,
-            torque_j: -frame.arm_j * nxf,
+            torque_i: -arm_i * nxf,
+            torque_j: -arm_j * nxf,
             normal_force: f_n,
             tangential_force: f_t,
         }

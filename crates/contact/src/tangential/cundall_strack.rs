@@ -3,7 +3,7 @@
 //! Phys. Rev. E 64:051302), the thesis's production choice (§3.5.3).
 
 use crate::error::{ContactError, non_negative, positive};
-use crate::{Effective, TangentialLaw};
+use crate::{Effective, SpringRotation, TangentialLaw};
 use tamis_core::DVec3;
 
 /// Cundall–Strack law: a tangential spring φ = ∫ V^t dt (3.39), integrated from first touch,
@@ -12,9 +12,10 @@ use tamis_core::DVec3;
 /// - `nu_t = 0` is (3.40) as printed; `nu_t > 0` is the viscous variant of Silbert et al.
 ///   (2001) used by the thesis, with k_t from (3.47) ([`crate::derive::tangential_stiffness`])
 ///   and ν_t from (3.44) with k_n → k_t ([`crate::derive::tangential_damping`]).
-/// - The spring vector φ is the per-contact history. Each step it is first rotated into the
-///   current tangent plane (projected, then rescaled to keep its length), then advanced by
-///   V^t dt.
+/// - The spring vector φ is the per-contact history. Each step it is first brought into the
+///   current tangent plane — by default projected, then rescaled to keep its length
+///   ([`SpringRotation::Rotate`]); LIGGGHTS only projects ([`SpringRotation::Project`]) — then
+///   advanced by V^t dt.
 /// - When |F_t| would exceed μ F_n the contact slides: F_t is scaled onto the Coulomb disc and
 ///   the spring is truncated to φ = −F_t/k_t (Silbert et al. 2001), so |k_t φ| ≤ μ F_n.
 ///
@@ -28,6 +29,9 @@ pub struct CundallStrack {
     pub nu_t: f64,
     /// Friction coefficient μ.
     pub mu: f64,
+    /// How the spring follows the tangent plane (default: rotate, keeping its length).
+    #[serde(default)]
+    pub rotation: SpringRotation,
 }
 
 impl CundallStrack {
@@ -48,7 +52,12 @@ impl CundallStrack {
         positive("Cundall-Strack tangential stiffness k_t (N/m)", k_t)?;
         non_negative("Cundall-Strack tangential damping nu_t (N s/m)", nu_t)?;
         non_negative("Cundall-Strack friction coefficient mu", mu)?;
-        Ok(Self { k_t, nu_t, mu })
+        Ok(Self {
+            k_t,
+            nu_t,
+            mu,
+            rotation: SpringRotation::Rotate,
+        })
     }
 }
 
@@ -69,7 +78,10 @@ impl TangentialLaw for CundallStrack {
         _eff: &Effective,
         spring: &mut DVec3,
     ) -> DVec3 {
-        let phi = super::into_plane(*spring, n) + v_t * dt;
+        let phi = match self.rotation {
+            SpringRotation::Rotate => super::into_plane(*spring, n),
+            SpringRotation::Project => *spring - spring.dot(n) * n,
+        } + v_t * dt;
         let trial = -self.k_t * phi - self.nu_t * v_t;
         let cap = self.mu * f_n.abs();
         if trial.length_squared() > cap * cap {
@@ -80,5 +92,10 @@ impl TangentialLaw for CundallStrack {
             *spring = phi;
             trial
         }
+    }
+
+    fn with_spring_rotation(mut self, rotation: SpringRotation) -> Self {
+        self.rotation = rotation;
+        self
     }
 }
