@@ -19,7 +19,7 @@ use crate::engine::{BedEntry, PpEntry};
 use crate::{ClassLaws, Engine, RunStats, SoftConfig, SoftError};
 
 /// Version 2: the integrator's saved state replaces the restart from the last accelerations.
-const VERSION: u32 = 3;
+const VERSION: u32 = 4;
 
 #[derive(Serialize, Deserialize)]
 #[serde(

@@ -49,6 +49,16 @@ pub struct ClassLaws<N: NormalLaw, T: TangentialLaw> {
     pub pp: PairLaw<N, T>,
 }
 
+impl<N: NormalLaw, T: TangentialLaw> ClassLaws<N, T> {
+    /// Both classes with `conventions`.
+    pub fn with_conventions(self, conventions: tamis_contact::Conventions) -> Self {
+        Self {
+            pg: self.pg.with_conventions(conventions),
+            pp: self.pp.with_conventions(conventions),
+        }
+    }
+}
+
 /// Why a run stopped.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum StopReason {
@@ -81,6 +91,10 @@ pub struct RunStats {
     pub candidates: u64,
     /// Largest overlap seen, as a fraction of the particle's diameter.
     pub max_overlap_ratio: f64,
+    /// Σ over steps of the particles above the box top (thrown up, still flying: the top is
+    /// open).
+    #[serde(default)]
+    pub above_top: u64,
     /// Wall time in `predict`, s.
     pub t_predict: f64,
     /// Wall time checking and rebuilding the lists, s.
@@ -403,8 +417,43 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
             in_pool: false,
         };
         e.rest_ref.clone_from(&e.pos);
+        e.setup_forces()?;
         e.sample_if_due();
         Ok(e)
+    }
+
+    /// Forces on the initial state, so that the first half-kick sees the contacts a state
+    /// starts with (a data file of grains already inside the bed, a restart from a peer's
+    /// state), as LAMMPS and LIGGGHTS compute them at set-up. Histories are not advanced
+    /// (dt = 0 in the laws, then every history back to fresh), the counters are left as they
+    /// were and the lists are re-filed at the first step, so a state without contacts steps
+    /// exactly as if this pass had not run.
+    fn setup_forces(&mut self) -> Result<(), SoftError> {
+        if self.pos.is_empty() {
+            return Ok(());
+        }
+        let stats = self.stats;
+        self.check_lists()?;
+        self.forces_at(0.0);
+        let fresh = ContactHistory::<N, T>::default();
+        for ent in &mut self.bed_list {
+            ent.hist = fresh;
+        }
+        for ent in &mut self.pp_list {
+            ent.hist = fresh;
+        }
+        self.stats = stats;
+        self.lists_valid = false;
+        self.integ.clear();
+        for i in 0..self.pos.len() {
+            let alpha = if I::ROTATION {
+                self.alpha[i]
+            } else {
+                DVec3::ZERO
+            };
+            self.integ.push(self.acc[i], alpha);
+        }
+        Ok(())
     }
 
     /// Replaces the stop rule (e.g. to extend the time cap of a restored run).
@@ -465,6 +514,11 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
     /// Current velocities, m/s.
     pub fn velocities(&self) -> &[DVec3] {
         &self.vel
+    }
+
+    /// Current angular velocities, rad/s (empty when rotation is not integrated).
+    pub fn omegas(&self) -> &[DVec3] {
+        &self.omega
     }
 
     /// Current ids.
@@ -576,7 +630,6 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
     /// Advances one time step.
     ///
     /// # Errors
-    /// [`SoftError::LeftBox`] when a particle reaches the top of the box, or
     /// [`SoftError::NotFinite`] when a state becomes non-finite.
     pub fn step(&mut self) -> Result<(), SoftError> {
         let dt = self.cfg.dt;
@@ -699,21 +752,10 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
     }
 
     fn bad_particle(&self, i: usize) -> SoftError {
-        let p = self.pos[i];
-        if p.is_finite() && self.vel[i].is_finite() {
-            SoftError::LeftBox {
-                id: self.id[i],
-                step: self.step,
-                time: self.time(),
-                position: p.to_array(),
-                top: self.domain.hi().z,
-            }
-        } else {
-            SoftError::NotFinite {
-                id: self.id[i],
-                step: self.step,
-                time: self.time(),
-            }
+        SoftError::NotFinite {
+            id: self.id[i],
+            step: self.step,
+            time: self.time(),
         }
     }
 
@@ -874,11 +916,16 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
     }
 
     fn forces(&mut self) {
+        self.forces_at(self.cfg.dt);
+    }
+
+    /// Pair forces with `dt` as the laws' step (0 at set-up: springs do not advance).
+    fn forces_at(&mut self, dt: f64) {
         let n = self.pos.len();
         let (nb_total, np_total) = (self.bed_list.len(), self.pp_list.len());
         let ctx = Ctx {
             laws: &self.laws,
-            dt: self.cfg.dt,
+            dt,
             gravity: self.gravity,
             pos: &self.pos,
             vel: &self.vel,
@@ -960,7 +1007,7 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
         let half = 0.45 * self.cfg.skin;
         let thr = half * half;
         let mut exited = false;
-        let mut bad = None;
+        let mut above = 0;
         for i in (0..self.pos.len()).rev() {
             let p = self.pos[i];
             if p.z < pz && !self.passed[i] {
@@ -981,8 +1028,11 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
                 exited = true;
                 continue;
             }
+            // The space above the bed is open: a grain thrown above the box top keeps flying
+            // and comes back. The search grids clamp it into their top cells, where every
+            // partner is still found (`tamis_broadphase::grid`).
             if p.z >= top {
-                bad = Some(i);
+                above += 1;
             }
             // NaN fails the comparison too, and the rebuild then names the particle.
             let d2 = (p - self.ref_pos[i]).length_squared();
@@ -990,9 +1040,7 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
                 self.lists_valid = false;
             }
         }
-        if let Some(i) = bad {
-            return Err(self.bad_particle(i));
-        }
+        self.stats.above_top += above;
         if exited {
             self.lists_valid = false;
         }

@@ -5,22 +5,6 @@ use thiserror::Error;
 /// What can go wrong when setting up or running the engine.
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum SoftError {
-    /// A particle left the box other than through the exit plane (through the top of the box).
-    #[error(
-        "particle id {id} left the box at step {step} (t = {time:e} s) at {position:?}: z >= box top {top} m; raise the box or lower the release"
-    )]
-    LeftBox {
-        /// Particle id.
-        id: u32,
-        /// Step number.
-        step: u64,
-        /// Simulated time, s.
-        time: f64,
-        /// Position, m.
-        position: [f64; 3],
-        /// Top of the box, m.
-        top: f64,
-    },
     /// A particle's state became non-finite (the time step is too large for the stiffness).
     #[error("particle id {id} has a non-finite state at step {step} (t = {time:e} s): reduce dt")]
     NotFinite {

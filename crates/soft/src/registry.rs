@@ -15,8 +15,8 @@
 use serde::{Deserialize, Serialize};
 use tamis_broadphase::Method;
 use tamis_contact::{
-    CundallStrack, Frictionless, LinearSpringDashpot, Lsd, LsdNoAttraction, NormalLaw, PairLaw,
-    TangentialLaw, derive,
+    Conventions, CundallStrack, Frictionless, LinearSpringDashpot, Lsd, LsdNoAttraction, NormalLaw,
+    PairLaw, TangentialLaw, derive,
 };
 use tamis_core::System;
 use tamis_integrate::{Integrator, Scheme, SchemeVisitor};
@@ -85,6 +85,9 @@ pub struct RunChoice {
     pub pg: PairParams,
     /// Particle–particle class.
     pub pp: PairParams,
+    /// Contact conventions (lever arm, spring rotation); default: the thesis's.
+    #[serde(default)]
+    pub conventions: Conventions,
 }
 
 /// A generic action on a freshly built engine, whatever its concrete type.
@@ -131,19 +134,22 @@ pub fn with_engine<V: EngineVisitor>(
     use NormalChoice as Nc;
     use TangentialChoice as Tc;
     let (pg, pp) = (&choice.pg, &choice.pp);
+    let c = choice.conventions;
     match (choice.laws.normal, choice.laws.tangential) {
         (Nc::Lsd, Tc::Frictionless) => {
             let laws = ClassLaws {
                 pg: PairLaw::frictionless(lsd::<false>(pg)?),
                 pp: PairLaw::frictionless(lsd::<false>(pp)?),
-            };
+            }
+            .with_conventions(c);
             pick::<Lsd, Frictionless, Translational, V>(system, laws, choice, cfg, visitor)
         }
         (Nc::LsdNoAttraction, Tc::Frictionless) => {
             let laws = ClassLaws {
                 pg: PairLaw::frictionless(lsd::<true>(pg)?),
                 pp: PairLaw::frictionless(lsd::<true>(pp)?),
-            };
+            }
+            .with_conventions(c);
             pick::<LsdNoAttraction, Frictionless, Translational, V>(
                 system, laws, choice, cfg, visitor,
             )
@@ -152,14 +158,16 @@ pub fn with_engine<V: EngineVisitor>(
             let laws = ClassLaws {
                 pg: PairLaw::new(lsd::<false>(pg)?, cundall(pg)?),
                 pp: PairLaw::new(lsd::<false>(pp)?, cundall(pp)?),
-            };
+            }
+            .with_conventions(c);
             pick::<Lsd, CundallStrack, Rotational, V>(system, laws, choice, cfg, visitor)
         }
         (Nc::LsdNoAttraction, Tc::CundallStrack) => {
             let laws = ClassLaws {
                 pg: PairLaw::new(lsd::<true>(pg)?, cundall(pg)?),
                 pp: PairLaw::new(lsd::<true>(pp)?, cundall(pp)?),
-            };
+            }
+            .with_conventions(c);
             pick::<LsdNoAttraction, CundallStrack, Rotational, V>(
                 system, laws, choice, cfg, visitor,
             )

@@ -7,7 +7,7 @@ use tamis_contact::{
 };
 use tamis_core::{Bed, DVec3, Domain, Material, MaterialTable, PairProps, Particles, System};
 use tamis_integrate::{HalfStep, VelocityVerlet};
-use tamis_soft::{ClassLaws, Engine, SoftConfig, SoftError, StopReason};
+use tamis_soft::{ClassLaws, Engine, SoftConfig, StopReason};
 
 mod common;
 use common::{D, Lattice, R, friction_laws, lattice_scene, mass};
@@ -152,9 +152,11 @@ fn tracer_mode_has_no_particle_contacts_and_accounts_for_everyone() {
 }
 
 #[test]
-fn leaving_through_the_top_is_an_error_naming_the_particle_and_step() {
+fn a_grain_thrown_above_the_top_keeps_flying_comes_back_and_exits() {
     let mut s = scene(5, true);
-    s.particles.vel[3] = DVec3::new(0.0, 0.0, 30.0);
+    let top = s.domain.hi().z;
+    // 2 m/s up from just above the bed: it climbs about 0.2 m, far above the box top.
+    s.particles.vel[3] = DVec3::new(0.0, 0.0, 2.0);
     let mut e = FrictionEngine::new(
         s,
         friction_laws(),
@@ -163,15 +165,69 @@ fn leaving_through_the_top_is_an_error_naming_the_particle_and_step() {
         cfg(1),
     )
     .unwrap();
-    let err = e.run_steps(1_000_000).unwrap_err();
-    match &err {
-        SoftError::LeftBox { id, step, .. } => {
-            assert_eq!(*id, 3);
-            assert!(*step > 0);
+    let mut highest = f64::NEG_INFINITY;
+    while e.stop_reason().is_none() {
+        e.run_steps(10_000).unwrap();
+        if let Some(k) = e.ids().iter().position(|&id| id == 3) {
+            highest = highest.max(e.positions()[k].z);
         }
-        other => panic!("unexpected {other}"),
     }
-    assert!(err.to_string().contains("particle id 3"), "{err}");
+    assert!(highest > top + 0.1, "highest {highest} m, top {top} m");
+    assert!(e.stats().above_top > 0);
+    let stop = e.stop_reason().unwrap();
+    let out = e.finish(stop).unwrap();
+    let exit = out.observations.exits.iter().find(|x| x.id == 3);
+    // Up and down again takes 2 v / g ≈ 0.41 s before it even reaches the bed.
+    assert!(exit.is_some_and(|x| x.time > 0.4), "{exit:?}");
+    assert_eq!(
+        out.observations.exits.len() + out.observations.trapped.len(),
+        5
+    );
+}
+
+#[test]
+fn a_state_that_starts_in_contact_feels_its_contact_force_from_the_first_half_kick() {
+    // A particle at rest pressed 1 µm into a grain: the first half-kick must carry k δ / m,
+    // as LAMMPS and LIGGGHTS compute forces at set-up (seen against LIGGGHTS in
+    // `tamis::peers::two_body`, case `pg_preloaded`).
+    let l = 3.0 * D;
+    let domain = Domain::laterally_periodic(l, l, 4.0 * D).unwrap();
+    let materials = MaterialTable::new(
+        vec![Material::glass(), Material::steel()],
+        PairProps::smooth(0.9),
+    )
+    .unwrap();
+    let mut bed = Bed::new();
+    let c = DVec3::new(0.5 * l, 0.5 * l, D);
+    bed.push(c, 0.5 * D, 0);
+    let delta = 1e-6;
+    let mut particles = Particles::new(true);
+    let p0 = c + DVec3::Z * (0.5 * D + R - delta);
+    particles.push(0, p0, DVec3::ZERO, R, mass(), 1);
+    let system = System {
+        domain,
+        materials,
+        bed,
+        particles,
+        time: 0.0,
+    };
+    let c = cfg(1);
+    let mut e = FrictionEngine::new(
+        system,
+        friction_laws(),
+        VelocityVerlet::<HalfStep, true>::new(),
+        Method::DEFAULT,
+        c,
+    )
+    .unwrap();
+    e.step().unwrap();
+    let a0 = 2e5 * delta / mass() - tamis_core::G;
+    let want = 0.5 * a0 * c.dt * c.dt;
+    let got = e.positions()[0].z - p0.z;
+    assert!(
+        (got - want).abs() < 1e-6 * want.abs(),
+        "moved {got:e} m in the first step, expected {want:e} m"
+    );
 }
 
 /// Three grains in a triangle whose hole is narrower than a particle, in a periodic 3 D × 3 D
