@@ -275,3 +275,73 @@ mod tests {
         assert!((s.std_dev - (5.0f64 / 3.0).sqrt()).abs() < 1e-12);
     }
 }
+
+/// Two-sample Kolmogorov–Smirnov distance sup_t |F_a(t) − F_b(t)| between the empirical
+/// distribution functions of `a` and `b` (non-finite values are ignored; 0 when either sample
+/// is empty).
+pub fn ks_distance(a: &[f64], b: &[f64]) -> f64 {
+    let sorted = |v: &[f64]| {
+        let mut s: Vec<f64> = v.iter().copied().filter(|x| x.is_finite()).collect();
+        s.sort_by(f64::total_cmp);
+        s
+    };
+    let (a, b) = (sorted(a), sorted(b));
+    if a.is_empty() || b.is_empty() {
+        return 0.0;
+    }
+    let (na, nb) = (a.len() as f64, b.len() as f64);
+    let (mut i, mut j, mut d) = (0, 0, 0.0f64);
+    while i < a.len() && j < b.len() {
+        // Step past every sample at the next smallest value in both, so ties count together.
+        let t = a[i].min(b[j]);
+        while i < a.len() && a[i] <= t {
+            i += 1;
+        }
+        while j < b.len() && b[j] <= t {
+            j += 1;
+        }
+        d = d.max((i as f64 / na - j as f64 / nb).abs());
+    }
+    d
+}
+
+/// Critical KS distance of two samples of sizes `na`, `nb` at significance `alpha` (asymptotic
+/// c(α) √((na + nb)/(na nb)), c(α) = √(−ln(α/2)/2)): a larger distance rejects "same
+/// distribution" at that level.
+pub fn ks_critical(na: usize, nb: usize, alpha: f64) -> f64 {
+    let (na, nb) = (na as f64, nb as f64);
+    (-(alpha / 2.0).ln() / 2.0).sqrt() * ((na + nb) / (na * nb)).sqrt()
+}
+
+#[cfg(test)]
+mod ks_tests {
+    use super::*;
+
+    #[test]
+    fn identical_samples_are_at_distance_zero_and_disjoint_ones_at_one() {
+        let a = [1.0, 2.0, 3.0, 4.0];
+        assert_eq!(ks_distance(&a, &a), 0.0);
+        assert_eq!(ks_distance(&a, &[5.0, 6.0]), 1.0);
+        assert_eq!(ks_distance(&[], &a), 0.0);
+    }
+
+    #[test]
+    fn distance_of_shifted_samples_matches_the_hand_count() {
+        // F_a jumps at 1..=4, F_b at 2.5..=5.5: largest gap 0.5 at t in [2, 2.5).
+        let a = [1.0, 2.0, 3.0, 4.0];
+        let b = [2.5, 3.5, 4.5, 5.5];
+        assert!((ks_distance(&a, &b) - 0.5).abs() < 1e-15);
+        assert!((ks_distance(&b, &a) - 0.5).abs() < 1e-15);
+    }
+
+    #[test]
+    fn ties_across_samples_are_stepped_together() {
+        assert_eq!(ks_distance(&[1.0, 2.0], &[1.0, 2.0, 2.0, 1.0]), 0.0);
+    }
+
+    #[test]
+    fn critical_value_at_five_percent() {
+        // c(0.05) = 1.358; n = m = 1000: 1.358 * sqrt(2/1000) = 0.0607.
+        assert!((ks_critical(1000, 1000, 0.05) - 0.0607).abs() < 2e-4);
+    }
+}
