@@ -16,5 +16,6 @@ pub use tamis_packing as packing;
 pub use tamis_soft as soft;
 
 pub mod io;
+pub mod peers;
 pub mod percolation;
 pub mod scene;

@@ -143,6 +143,10 @@ pub struct ContactSpec {
     pub mu: f64,
     /// Tangential stiffness as a fraction of k_n (`None`: (3.47) with e_t = e_n, i.e. 2/7).
     pub k_t_over_k_n: Option<f64>,
+    /// Contact conventions on which DEM codes differ (lever arm, tangential spring rotation);
+    /// default the thesis's, `Conventions::LIGGGHTS` to reproduce LIGGGHTS 3.8 exactly.
+    #[serde(default)]
+    pub conventions: tamis_contact::Conventions,
 }
 
 /// Effects switched on or off.
@@ -167,6 +171,10 @@ pub struct ObserverSpec {
     pub receptacle_cell: f64,
     /// Receptacle cells per side (experiment: 20).
     pub receptacle_cells: usize,
+    /// Height of the exit floor, m: a particle exits when z − r reaches it (thesis §3.4.3);
+    /// `None` = the floor of the box. The peers' "centre below z = d" is `Some(d/2)`.
+    #[serde(default)]
+    pub exit_floor_z: Option<f64>,
 }
 
 /// Files written by the drivers.
@@ -289,6 +297,7 @@ impl Scene {
                 e_pp: 0.99,
                 mu: 0.3,
                 k_t_over_k_n: None,
+                conventions: tamis_contact::Conventions::THESIS,
             },
             effects: Effects {
                 friction: true,
@@ -305,6 +314,7 @@ impl Scene {
                 passage_depth_over_d: 2.0,
                 receptacle_cell: 0.01,
                 receptacle_cells: 20,
+                exit_floor_z: None,
             },
             stop: StopRule {
                 time_cap: 30.0,
@@ -641,7 +651,7 @@ impl Scene {
             observers: ObserverConfig {
                 sample_interval: o.sample_interval,
                 passage_z: Some(bed_top - o.passage_depth_over_d * bed_d),
-                exit_floor_z: domain.lo().z,
+                exit_floor_z: o.exit_floor_z.unwrap_or(domain.lo().z),
             },
             stop: self.stop,
             threads: self.threads,
@@ -663,6 +673,7 @@ impl Scene {
             search: self.search.clone(),
             pg,
             pp,
+            conventions: c.conventions,
         };
         let system = System {
             domain,
