@@ -6,6 +6,8 @@
 
 mod accuracy;
 mod peers;
+mod physics;
+mod sysinfo;
 mod validate;
 
 fn main() {
@@ -16,6 +18,7 @@ fn main() {
     let result = match cmd {
         "accuracy" => accuracy::run(rest),
         "validate" => validate::run(rest),
+        "peers" if rest.first().is_some_and(|a| a == "--physics") => physics::run(&rest[1..]),
         "peers" => peers::run(rest),
         // Hidden: one tamis run in its own process, for `peers` (RSS isolation).
         "peers-child" => peers::child(rest),

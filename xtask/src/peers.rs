@@ -21,7 +21,9 @@
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::Command;
-use std::time::{Instant, SystemTime, UNIX_EPOCH};
+use std::time::Instant;
+
+use crate::sysinfo::{cpu_model, load_avg, now_utc};
 
 use serde::{Deserialize, Serialize};
 use tamis::percolation::Summary;
@@ -207,7 +209,7 @@ fn parse(args: &[String]) -> Result<Opts, String> {
     Ok(o)
 }
 
-fn peers_dir() -> Result<PathBuf, String> {
+pub fn peers_dir() -> Result<PathBuf, String> {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
     for c in [root.join("../shared/peers"), root.join("shared/peers")] {
         if c.join("in.liggghts").is_file() {
@@ -515,53 +517,6 @@ fn median_run(v: &[Sample]) -> Option<&Sample> {
     idx.get(v.len() / 2).map(|&i| &v[i])
 }
 
-fn load_avg() -> String {
-    std::fs::read_to_string("/proc/loadavg")
-        .map(|s| s.split_whitespace().take(3).collect::<Vec<_>>().join(" "))
-        .unwrap_or_else(|_| "unavailable".into())
-}
-
-/// `YYYY-MM-DD HH:MM:SS UTC` for seconds since the Unix epoch (proleptic Gregorian, after
-/// H. Hinnant's `civil_from_days`).
-fn utc(secs: u64) -> String {
-    let (days, rem) = ((secs / 86400) as i64, secs % 86400);
-    let z = days + 719_468;
-    let era = z.div_euclid(146_097);
-    let doe = z - era * 146_097;
-    let yoe = (doe - doe / 1460 + doe / 36524 - doe / 146_096) / 365;
-    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
-    let mp = (5 * doy + 2) / 153;
-    let d = doy - (153 * mp + 2) / 5 + 1;
-    let m = if mp < 10 { mp + 3 } else { mp - 9 };
-    let y = yoe + era * 400 + i64::from(m <= 2);
-    format!(
-        "{y:04}-{m:02}-{d:02} {:02}:{:02}:{:02} UTC",
-        rem / 3600,
-        rem / 60 % 60,
-        rem % 60
-    )
-}
-
-fn now_utc() -> String {
-    utc(SystemTime::now()
-        .duration_since(UNIX_EPOCH)
-        .map_or(0, |d| d.as_secs()))
-}
-
-fn cpu_model() -> String {
-    let model = std::fs::read_to_string("/proc/cpuinfo")
-        .ok()
-        .and_then(|s| {
-            s.lines().find_map(|l| {
-                l.strip_prefix("model name")
-                    .map(|r| r.trim_start_matches([' ', '\t', ':']).to_string())
-            })
-        })
-        .unwrap_or_else(|| "unknown CPU".into());
-    let n = std::thread::available_parallelism().map_or(0, |n| n.get());
-    format!("{model}, {n} logical CPUs")
-}
-
 /// One (config, N) row: every runner's samples.
 struct Row {
     cfg: String,
@@ -848,6 +803,19 @@ the fixed cost of binary, bed and tables cancels):\n\n| cfg |",
     let path = o
         .out
         .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../docs/peers.md"));
+    // The Physics section (`cargo xtask peers --physics`) is kept as it is.
+    let physics = std::fs::read_to_string(&path)
+        .ok()
+        .and_then(|old| {
+            old.find(crate::physics::PHYSICS_HEADING)
+                .map(|i| old[i..].to_string())
+        })
+        .unwrap_or_default();
+    let md = if physics.is_empty() {
+        md
+    } else {
+        format!("{}\n\n{physics}", md.trim_end())
+    };
     std::fs::write(&path, &md).map_err(|e| format!("{}: {e}", path.display()))?;
     println!("\n{md}\nwrote {}", path.display());
     Ok(())
@@ -937,13 +905,6 @@ Loop time of 3.762e-06 on 1 procs for 0 steps with 2551 atoms
         assert!((total - 100.0).abs() < 0.05, "{total}");
         assert_eq!(parse_neigh_builds(LAMMPS), Some(7));
         assert_eq!(parse_neigh_builds(LIGGGHTS), None);
-    }
-
-    #[test]
-    fn utc_dates() {
-        assert_eq!(utc(0), "1970-01-01 00:00:00 UTC");
-        assert_eq!(utc(951_782_400), "2000-02-29 00:00:00 UTC");
-        assert_eq!(utc(1_797_212_728), "2026-12-14 01:45:28 UTC");
     }
 
     #[test]

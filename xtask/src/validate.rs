@@ -217,7 +217,7 @@ pub fn run(args: &[String]) -> Result<(), String> {
         command,
         size,
         seed: a.seed,
-        commit: git_commit(&root),
+        commit: crate::sysinfo::git_commit_in(&root),
         wall_s: t0.elapsed().as_secs_f64(),
         threads: a.threads,
     };
@@ -230,32 +230,4 @@ pub fn run(args: &[String]) -> Result<(), String> {
         }
     }
     Ok(())
-}
-
-/// `git rev-parse HEAD` (with `-dirty` if the work tree differs), or "unknown".
-fn git_commit(root: &Path) -> String {
-    let git = |args: &[&str]| {
-        std::process::Command::new("git")
-            .current_dir(root)
-            .args(args)
-            .output()
-            .ok()
-            .filter(|o| o.status.success())
-            .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
-    };
-    let head = git(&["rev-parse", "HEAD"]).unwrap_or_else(|| "unknown".into());
-    let dirty = git(&[
-        "status",
-        "--porcelain",
-        "--untracked-files=no",
-        "--",
-        "crates",
-        "src",
-    ])
-    .is_some_and(|s| !s.is_empty());
-    if dirty {
-        format!("{head} (engine sources modified in the work tree)")
-    } else {
-        head
-    }
 }
