@@ -23,7 +23,7 @@ pub struct Summary {
     pub inside: usize,
     /// Why the run stopped.
     pub stop: String,
-    /// Mean numerical transit time ⟨t_exit − t_init⟩ (thesis §9: from the passage at
+    /// Mean numerical transit time ⟨t_exit − t_init⟩ (thesis §4.2.2: from the passage at
     /// H_init = 2 D below the bed top to the exit), s.
     pub mean_transit_time_s: Option<f64>,
     /// Mean exit time from release, s.

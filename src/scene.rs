@@ -161,7 +161,7 @@ pub struct Effects {
 pub struct ObserverSpec {
     /// Interval between moment samples, s.
     pub sample_interval: f64,
-    /// Depth of the first-passage plane H_init below the bed top, in units of D (thesis §9: 2).
+    /// Depth of the first-passage plane H_init below the bed top, in units of D (thesis §4.2.2: 2).
     pub passage_depth_over_d: f64,
     /// Receptacle cell side, m (experiment: 10 mm).
     pub receptacle_cell: f64,

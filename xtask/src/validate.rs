@@ -1,5 +1,5 @@
 //! `cargo xtask validate [--quick | --full] [--only fig3_2,fig4_14] [--seed S] [--list]`:
-//! reproduces the thesis figures (Lominé 2007, DIGEST §4, §5, §9, §10) from tamis' own engines
+//! reproduces the thesis figures (Lominé 2007, chapters 3–5) from tamis' own engines
 //! and analysis, and writes `docs/validation/README.md` (tables, the thesis expectation next to
 //! the measured trend) and one SVG per figure.
 //!

@@ -55,9 +55,9 @@ pub struct Dispersion {
 /// particles are a biased subset).
 ///
 /// `var_r` must be the *planar* variance ⟨(x−⟨x⟩)² + (y−⟨y⟩)²⟩, which is what (4.5) describes
-/// (DIGEST §9 AMBIG: the printed (4.3) is the variance of the scalar radius). Assumes Fickian
-/// spreading (variance linear in t) inside the window; an initial blob size only shifts the
-/// intercept.
+/// (Lominé 2007 §4.4.2 prints (4.3) as the variance of the scalar radius; see docs/thesis.md,
+/// "(4.3) planar variance"). Assumes Fickian spreading (variance linear in t) inside the
+/// window; an initial blob size only shifts the intercept.
 ///
 /// # Errors
 /// Mismatched/invalid series, too few samples before `end_time`, or no diffusive window.
@@ -96,8 +96,8 @@ pub fn dispersion_from_samples(
     dispersion_from_series(&v.t, &v.var_r, &v.var_z, end, opts)
 }
 
-/// Planar variance ⟨ΔR²⟩ (4.3, in its planar form, DIGEST §9) of positions (x, y) with its
-/// standard error `sd(qᵢ)/√n`,
+/// Planar variance ⟨ΔR²⟩ ((4.3) in its planar form, Lominé 2007 §4.4.2) of positions (x, y)
+/// with its standard error `sd(qᵢ)/√n`,
 /// `qᵢ = (xᵢ−x̄)² + (yᵢ−ȳ)²`.
 ///
 /// # Errors

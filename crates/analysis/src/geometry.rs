@@ -83,7 +83,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn digest_check_values() {
+    fn closed_form_check_values() {
         assert!((omega() - 0.551286).abs() < 5e-7);
         assert!((pore_volume(1.0).unwrap() - 0.0166209).abs() < 5e-8);
         assert!((crowding_number(1.0, 0.1, 1.0).unwrap() - 0.0315024).abs() < 5e-8);
@@ -94,7 +94,8 @@ mod tests {
 
     #[test]
     fn table_5_1_total_volume() {
-        // DIGEST §2: 400 type-1 particles at D/d = 10 give 12.6; twice that is N_p = 25.
+        // Lominé 2007 Table 5.1 counts both species: 400 type-1 particles at D/d = 10 give
+        // 12.6; twice that is the tabulated N_p = 25.
         let np = crowding_number(400.0, 0.001, 0.01).unwrap();
         assert!((np - 12.6).abs() < 0.01, "{np}");
     }

@@ -2,7 +2,8 @@
 //! samples along half-circles (5.11)–(5.14), the Lacey bounds σ₀² (5.2)–(5.6) and σ_R² (5.7),
 //! the Rose(–Robinson) index M (5.15) and the plateau M_∞ of M(t) (Figs 5.7–5.11).
 //!
-//! **Half-circles (DIGEST AMBIG, resolved here).** Particles are ordered by the signed radius
+//! **Half-circles (Lominé 2007 §5.2.1 does not define the half-planes; see docs/thesis.md,
+//! "Half-planes").** Particles are ordered by the signed radius
 //! `l = sgn(x′)·√(x′² + y′²)`, with `(x′, y′)` the horizontal position relative to the bed axis
 //! and `x′` along the line joining the two blob centres (the `direction` option; `sgn(0) = +`).
 //! Consecutive particles in this order fill half-annuli on either side of the symmetry plane,
@@ -235,7 +236,8 @@ pub fn rose_index(
 
 /// Concentration of species a in bins of the signed half-circle coordinate l (module docs):
 /// `c_a = f_a/(f_a + f_b)` (5.10), with `f = m(bin)/M` the normalised mass distributions, which
-/// is (5.9) with its denominator corrected to `m_b/M_b` (DIGEST TYPO). Returns
+/// is (5.9) with its denominator corrected to `m_b/M_b` (Lominé 2007 §5.2.1 prints `m_b/M_a`;
+/// see docs/thesis.md, "(5.9) denominator"). Returns
 /// `(bin centre l, c_a)` for the non-empty bins among `bins` equal bins spanning the data.
 ///
 /// # Errors

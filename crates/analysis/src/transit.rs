@@ -32,9 +32,9 @@ pub fn first_passage_summary(passages: &[PassageRecord]) -> Result<Summary, Anal
     Summary::of("first-passage times t_init", &t)
 }
 
-/// Height of the first-passage plane H_init, 2 D below the bed top (§4.2.2; DIGEST §11b notes
-/// the thesis leaves the bed top's definition open: pass the height of the highest bed-sphere
-/// top, or whatever convention the scene uses), m.
+/// Height of the first-passage plane H_init, 2 D below the bed top (Lominé 2007 §4.2.2, which
+/// does not define the bed top: pass the height of the highest bed-sphere top, or whatever
+/// convention the scene uses; see docs/thesis.md, "Bed top"), m.
 pub fn h_init(bed_top: f64, bed_diameter: f64) -> f64 {
     bed_top - 2.0 * bed_diameter
 }
@@ -278,8 +278,9 @@ impl Model for RelaxModel<'_> {
 /// Levenberg–Marquardt (τ log-parametrised). Starting values: V_stat = mean of the last fifth,
 /// V₀ = first value, τ = the first time `|v − V_stat|` drops below `|V₀ − V_stat|/e`.
 ///
-/// Assumes the mean of the Langevin model (4.1), `dV/dt = −(V − V_stat)/τ` (DIGEST: the
-/// printed (4.1) lacks V, and it is V − V_stat that decays), and independent residuals.
+/// Assumes the mean of the Langevin model (4.1), `dV/dt = −(V − V_stat)/τ` (Lominé 2007 §4.2.1
+/// prints `−1/τ` without V, and it is V − V_stat that decays; see docs/thesis.md, "(4.1) missing
+/// V"), and independent residuals.
 ///
 /// # Errors
 /// Fewer than 5 points, NaN/∞ or negative times, all times equal, or a failed fit.

@@ -2,7 +2,7 @@
 //! periodic image that matters — that a mobile sphere of radius up to `reach` (plus nothing
 //! else) centred anywhere in that cell can touch.
 //!
-//! Built once (the bed never moves, DIGEST §8 "its lists never change"); a query is one cell
+//! Built once (the bed never moves, so its lists never change); a query is one cell
 //! lookup and a short contiguous slice, with no minimum-image arithmetic: each [`BedEntry`]
 //! carries the image centre already shifted into the frame of the box.
 //!

@@ -2,7 +2,7 @@
 //!
 //! Neighbour search for strongly bidisperse granular scenes: a fixed bed of large spheres
 //! (diameter D) and many small mobile spheres (d, D/d = 6.5–20), in a box periodic in x and y
-//! (Lominé 2007 §3.6, Annexes E and F; DIGEST §8). Lengths in metres.
+//! (Lominé 2007 §3.6, Annexes E and F). Lengths in metres.
 //!
 //! Every method implements [`NeighbourSearch`]: built once over the fixed bed (which is indexed
 //! then and never re-binned), then fed the mobiles' positions and radii (struct-of-arrays slices)

@@ -32,8 +32,8 @@ pub struct SearchConfig {
     /// static bed index are built for it; a larger mobile is rejected.
     pub max_mobile_radius: f64,
     /// Whether mobile–mobile separations use the minimum image along periodic axes. The
-    /// event-driven engine keeps it off (moving particles only meet inside one period, DIGEST §5);
-    /// mobile–fixed separations always use it.
+    /// event-driven engine keeps it off (moving particles only meet inside one period, Lominé
+    /// 2007 §3.4.3); mobile–fixed separations always use it.
     pub mobile_periodic: bool,
 }
 

@@ -31,8 +31,8 @@ pub enum Targeting {
     Exact,
 }
 
-/// How ν_t is derived for the viscous Cundall–Strack law. The thesis (§3.5.3) says only "by a
-/// law like (3.44) with k_n replaced by k_t" (DIGEST AMBIG).
+/// How ν_t is derived for the viscous Cundall–Strack law. Lominé 2007 §3.5.3 says only "by a
+/// law like (3.44) with k_n replaced by k_t" (see docs/thesis.md, "ν_t").
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum TangentialDamping {
     /// The literal reading: ν_t = −2 √(k_t m_ij) ln e_n / √(ln² e_n + π²).
@@ -56,7 +56,8 @@ pub fn lsd_contact_time(e_n: f64, k_n: f64, m_ij: f64) -> Result<f64, ContactErr
     Ok(((PI * PI + l * l) * m_ij / k_n).sqrt())
 }
 
-/// LSD damping for restitution e_n (3.44), sign-corrected (DIGEST TYPO: ln e_n < 0):
+/// LSD damping for restitution e_n (3.44), sign-corrected (Lominé 2007 §3.5.3 prints it without
+/// the minus sign, but ln e_n < 0; see docs/thesis.md, "(3.44) sign"):
 /// ν_n = −2 √(k_n m_ij) ln e_n / √(ln² e_n + π²), N·s/m.
 ///
 /// # Errors
@@ -324,7 +325,8 @@ mod tests {
 
     #[test]
     fn thesis_derived_contact_times() {
-        // DIGEST §6: steel d = 1 mm, t_c(pp, 0.99) ≈ 6.35e-6 s (m_ij = m/2), t_c(pg, 0.84) ≈ 1.42e-5 s.
+        // (3.43) with the k_npp, k_npg of Lominé 2007 §3.5.3 for steel, d = 1 mm:
+        // t_c(pp, 0.99) ≈ 6.35e-6 s (m_ij = m/2), t_c(pg, 0.84) ≈ 1.42e-5 s.
         let pp = lsd_contact_time(0.99, 5e5, M / 2.0).unwrap();
         let pg = lsd_contact_time(0.84, 2e5, M).unwrap();
         assert!((pp - 6.35e-6).abs() < 0.01e-6, "{pp}");

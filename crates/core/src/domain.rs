@@ -1,8 +1,9 @@
 //! The simulation box: an axis-aligned box, periodic per axis, with minimum-image helpers.
 //!
 //! Percolation scenes are periodic in x and y and bounded in z (the floor under the bed at
-//! z = 0, DIGEST §4). Bed–particle interactions use lateral periodic images; whether
-//! particle–particle interactions are periodic is an engine option (DIGEST §5).
+//! z = 0, Lominé 2007 §3.3). Bed–particle interactions use lateral periodic images; whether
+//! particle–particle interactions are periodic is an engine option (not in the thesis's
+//! event-driven method, §3.4.3).
 
 use glam::DVec3;
 use serde::{Deserialize, Serialize};

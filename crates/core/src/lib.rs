@@ -31,7 +31,7 @@ pub use observe::{
 pub use particles::{Bed, Particles};
 pub use system::{System, decode, encode};
 
-/// Standard gravity, m/s². The thesis uses g = 9.81 m/s² (DIGEST notation).
+/// Standard gravity, m/s². The thesis gives no value (see docs/thesis.md, "g").
 pub const G: f64 = 9.81;
 
 /// Gravity vector pointing along −z, m/s².

@@ -48,7 +48,8 @@ pub struct TrappedRecord {
 /// Moments of the particles still in the bed at one instant (thesis (4.3)–(4.4)).
 ///
 /// `var_r` is the *planar* variance `⟨(x−⟨x⟩)² + (y−⟨y⟩)²⟩`, which is what `4 D_⊥ t` (4.5)
-/// describes (DIGEST §9 AMBIG: the printed (4.3) is the variance of the scalar radius).
+/// describes (Lominé 2007 §4.4.2 prints (4.3) as the variance of the scalar radius; see
+/// docs/thesis.md, "(4.3) planar variance").
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct MomentSample {
     /// Time, s.

@@ -6,7 +6,8 @@ use tamis_core::MaterialId;
 use crate::roots::RootMethod;
 
 /// Whose clock decides whether a particle–particle collision is elastic under the TC model
-/// (3.17). The thesis leaves it open (DIGEST §5 AMBIG); Luding & McNamara (1998) use "either".
+/// (3.17). Lominé 2007 §3.4.4 leaves it open (see docs/thesis.md, "TC pair rule"); Luding &
+/// McNamara (1998) use "either".
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub enum TcPairRule {
     /// Elastic if either particle collided less than t_c ago (default, Luding's rule).
@@ -80,7 +81,7 @@ pub struct EventConfig {
     /// Pair rule of the TC model.
     pub tc_pair_rule: TcPairRule,
     /// Particle–particle collisions through the lateral periodic boundary (the thesis says no:
-    /// only spheres in the same periodic copy collide, DIGEST §5).
+    /// only spheres in the same periodic copy collide, Lominé 2007 §3.4.3).
     pub periodic_pairs: bool,
     /// Gravitational acceleration along −z, m/s² (> 0).
     pub gravity: f64,

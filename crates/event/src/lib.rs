@@ -1,7 +1,7 @@
 //! # tamis-event
 //!
 //! Event-driven inelastic hard-sphere (IHS) engine for particles percolating through a fixed
-//! bed under gravity (Lominé 2007 §3.4, DIGEST §5):
+//! bed under gravity (Lominé 2007 §3.4):
 //!
 //! - [`operator`]: the collision operator (3.1)–(3.10), rotation optional (off by default);
 //! - [`predict`]: contact times — the quadratic (3.12) for moving pairs, the quartic (3.13)

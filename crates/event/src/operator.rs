@@ -1,4 +1,4 @@
-//! The inelastic hard-sphere collision operator (thesis (3.1)–(3.10), DIGEST §5).
+//! The inelastic hard-sphere collision operator (Lominé 2007 §3.4.2, eqs. (3.1)–(3.10)).
 //!
 //! With `n = (r_i − r_j)/|r_i − r_j|` (3.1), the contact-point relative velocity (3.2) is
 //! `V_r = V_i − V_j − (R_i ω_i + R_j ω_j) × n`, split into `V^n = (V_r·n) n` (3.3) and

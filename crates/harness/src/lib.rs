@@ -1,5 +1,5 @@
 //! tamis-harness: a two-body contact harness for closed-form checks of contact laws and
-//! integrators (issue 7; Lominé 2007 §3.5, DIGEST §6–7).
+//! integrators (Lominé 2007 §3.5).
 //!
 //! - [`Impact`]: sphere–sphere, sphere–fixed sphere or sphere–plane impact with normal and
 //!   tangential velocity, spin and optional gravity, run until separation; the

@@ -1,5 +1,5 @@
 //! Gear predictor–corrector for a second-order ODE (Gear 1971; Allen & Tildesley 1987 §3.2.2 and
-//! Appendix E; thesis §3.5.3, DIGEST §7).
+//! Appendix E; Lominé 2007 §3.5.3).
 //!
 //! The `K`-value scheme (the thesis's "order" K) carries the scaled derivatives
 //! `q_n = dt^n r^(n) / n!`, n = 0..K−1. One step:
@@ -11,8 +11,9 @@
 //! correct:  q_n^c = q_n^p + C_n Δq_2
 //! ```
 //!
-//! The thesis prints the correction factors as 1, 1/dt, 2/dt², 3/dt³, 4/dt⁴; that is a **TYPO**
-//! (DIGEST §7): the correct factors are n!/dt^n, which the scaled form above uses implicitly.
+//! Lominé 2007 §3.5.3 prints the correction factors as 1, 1/dt, 2/dt², 3/dt³, 4/dt⁴; that is a
+//! misprint (see docs/thesis.md, "Gear factorials"): the correct factors are n!/dt^n, which the
+//! scaled form above uses implicitly.
 //!
 //! Coefficients C_n for a second-order ODE (Gear 1971, Allen & Tildesley Table E.1, thesis):
 //!
@@ -70,7 +71,7 @@ const BINOM: [[f64; 6]; 6] = [
     [1.0, 5.0, 10.0, 10.0, 5.0, 1.0],
 ];
 
-/// Corrector coefficients C_0..C_5 of the `k`-value scheme (DIGEST §7 table).
+/// Corrector coefficients C_0..C_5 of the `k`-value scheme (the table of Lominé 2007 §3.5.3).
 pub const fn coefficients(k: usize) -> [f64; 6] {
     match k {
         3 => [0.0, 1.0, 1.0, 0.0, 0.0, 0.0],

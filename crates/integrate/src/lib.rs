@@ -1,5 +1,4 @@
-//! tamis-integrate: time integrators over struct-of-arrays particle state (Lominé 2007 §3.5.3,
-//! DIGEST §7).
+//! tamis-integrate: time integrators over struct-of-arrays particle state (Lominé 2007 §3.5.3).
 //!
 //! # How an engine drives an integrator
 //! One step of length `dt` is split around the force evaluation:
@@ -30,7 +29,7 @@
 //! | [`Stormer`] | (3.51) position Verlet, velocity (3.52), start-up from x(−dt) (3.49) | `(x_n − x_{n−1})/dt + a_{n−1} dt/2`, O(dt²) | 2 |
 //! | [`VelocityVerlet`] with [`HalfStep`] | velocity form of (3.51) | `v_{n−1/2}`, O(dt) lag | 2 (1 in the dashpot) |
 //! | [`VelocityVerlet`] with [`FullStep`] | velocity form of (3.51) | `v_{n−1} + a_{n−1} dt`, O(dt²) | 2 |
-//! | [`Gear`]`<K>`, K = 3..6 | Gear predictor–corrector, coefficients of DIGEST §7 | predicted `r'^p` | 2, 4, 5, 6 for K = 3, 4, 5, 6 with velocity-independent forces and exact start-up; 2 with a dashpot (see [`gear`]) |
+//! | [`Gear`]`<K>`, K = 3..6 | Gear predictor–corrector, coefficients of Lominé 2007 §3.5.3 | predicted `r'^p` | 2, 4, 5, 6 for K = 3, 4, 5, 6 with velocity-independent forces and exact start-up; 2 with a dashpot (see [`gear`]) |
 //!
 //! Rotation is a `const ROT: bool` parameter of every scheme: with `ROT = false` the angular
 //! columns are empty and every rotational branch folds away at compile time. Spheres need no

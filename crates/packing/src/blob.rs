@@ -1,4 +1,4 @@
-//! The blob of small particles released above the bed (Lominé 2007 §3.3 and Fig 3.7; DIGEST §4).
+//! The blob of small particles released above the bed (Lominé 2007 §3.4.3 and Fig 3.7).
 //!
 //! Built with the same Powell method at the dilated diameter `d* = d + ε`, then every diameter
 //! is reset to `d`: no two particles touch at t = 0 (each pair keeps a gap ≥ ε), as the

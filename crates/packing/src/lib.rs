@@ -1,7 +1,7 @@
 //! # tamis-packing
 //!
 //! Random packings of spheres by Powell's sequential deposition (Powell 1980; Lominé 2007
-//! §3.3, DIGEST §4), and their statistics.
+//! §3.3), and their statistics.
 //!
 //! - [`generate`] builds a bed on the floor `z = 0` of a laterally periodic box from
 //!   [`PowellParams`]: seed, first layer (floor + two contacts), then every sphere in exact

@@ -1,4 +1,4 @@
-//! Powell's sequential deposition (Powell 1980; Lominé 2007 §3.3, DIGEST §4).
+//! Powell's sequential deposition (Powell 1980; Lominé 2007 §3.3).
 //!
 //! Spheres are placed one at a time and never move:
 //!
@@ -11,7 +11,7 @@
 //!    `[z₀, z₀ + w]` with `w` = [`PowellParams::zone_thickness`] mean diameters (thesis: about
 //!    1/5). Among admissible sites the lowest is kept, which is what makes the packing dense.
 //!
-//! How the thesis' open points (AMBIG in DIGEST §4) are resolved (details and measurements in
+//! How the points Lominé 2007 §3.3 leaves open are resolved (details and measurements in
 //! `docs/packing.md`):
 //!
 //! - *Lowest site*: Powell draws a random "uncovered" sphere, tries partner pairs near it and

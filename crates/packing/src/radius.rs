@@ -1,7 +1,8 @@
 //! Radius dispersion: how the diameter of each new sphere is drawn.
 //!
-//! The thesis (§3.3) uses a 20 % "dispersion", its JSTAT paper 5 %, and neither says what the
-//! percentage measures (DIGEST §4, AMBIG). Our choice, recorded here and in `docs/packing.md`:
+//! The thesis (Lominé 2007 §3.3) uses a 20 % "dispersion", its JSTAT paper (Annex A, §5.1) 5 %,
+//! and neither says what the percentage measures (see docs/thesis.md, "Size dispersion"). The
+//! choice, recorded here and in `docs/packing.md`:
 //!
 //! - [`Distribution::Uniform`]: `d = D (1 + δ u)`, `u` uniform in `[-1, 1]`, so `δ` is the
 //!   **relative half-width** of the diameter range (20 % means diameters in `[0.8 D, 1.2 D]`);

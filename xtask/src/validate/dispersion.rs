@@ -49,9 +49,9 @@ pub fn fig4_27(ctx: &mut Ctx) -> Result<Figure, String> {
         format!(
             "{}. H/D = {HEIGHTS:?}. N = {n} (N_p = {:.1}; the thesis uses MD with N = 8000, \
              beyond the ED limit N_p ≈ 175). Seeds {seeds:?}. ⟨ΔR²⟩ is the planar variance \
-             ⟨(x−⟨x⟩)² + (y−⟨y⟩)²⟩ (DIGEST §9 AMBIG); window from `tamis_analysis::window`, \
-             ending at the first exit. A window counts as linear when a straight line explains \
-             R² ≥ {MIN_R2} of it and it spans ≥ {MIN_SPAN:.2} of the time from the release to the \
+             ⟨(x−⟨x⟩)² + (y−⟨y⟩)²⟩ (docs/thesis.md, \"(4.3) planar variance\"); window from \
+             `tamis_analysis::window`, ending at the first exit. A window counts as linear when a \
+             straight line explains R² ≥ {MIN_R2} of it and it spans ≥ {MIN_SPAN:.2} of the time from the release to the \
              first exit.",
             scene(HEIGHTS[0], seeds[0]).describe(),
             scene(HEIGHTS[0], seeds[0]).n_p(),

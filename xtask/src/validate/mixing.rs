@@ -1,4 +1,4 @@
-//! Mixing of two blobs by the bed (thesis chapter 5, DIGEST §10): the Rose index M(t) (5.15)
+//! Mixing of two blobs by the bed (Lominé 2007, chapter 5): the Rose index M(t) (5.15)
 //! over equal-mass half-circle samples (5.11)–(5.14) rises to a plateau M_∞ (Fig 5.7), M_∞ ≈ 0.8
 //! whatever d/d₂ in 1.1–2.0 (Fig 5.9), the plateau comes sooner for a smaller separation l_sep
 //! (Fig 5.10) and M_∞ depends little on l_sep (Fig 5.11).

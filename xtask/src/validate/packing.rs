@@ -107,12 +107,13 @@ pub fn fig3_2(ctx: &mut Ctx) -> Result<Figure, String> {
     Ok(fig)
 }
 
-/// The geometric constants of §1.3 against the DIGEST's check values.
+/// The geometric constants of §1.3 against values evaluated independently from their closed forms.
 pub fn geometry(_ctx: &mut Ctx) -> Result<Figure, String> {
     let mut fig = Figure::new(
         "geometry",
         "trapping thresholds and crowding number (§1.3, (1.9), (1.10))",
-        "`tamis_analysis::geometry` against the closed-form check values of DIGEST §2.",
+        "`tamis_analysis::geometry` against check values evaluated from the closed forms of \
+         Lominé 2007 §1.3.2.",
     );
     let s = |e: tamis_analysis::AnalysisError| e.to_string();
     let np = |ratio: f64| crowding_number(1.0, BED_D / ratio, BED_D);
@@ -134,7 +135,7 @@ pub fn geometry(_ctx: &mut Ctx) -> Result<Figure, String> {
             1e-8,
         ),
     ];
-    let mut t = Table::new(&["quantity", "tamis", "DIGEST check value", "agrees"]);
+    let mut t = Table::new(&["quantity", "tamis", "check value", "agrees"]);
     for (what, got, want, tol) in rows {
         let c = close(what, got, want, tol, what);
         t.row(vec![

@@ -1,4 +1,4 @@
-//! Event-driven percolation figures of chapter 4 (DIGEST §9): ⟨t⟩ against N_p (Fig 4.12),
+//! Event-driven percolation figures of chapter 4 (Lominé 2007 §4.3): ⟨t⟩ against N_p (Fig 4.12),
 //! ⟨t⟩ and V_stat against D/d (Figs 4.14, 4.16), ⟨t⟩ against e_pg (Fig 4.18), V_stat against
 //! e_pp (Fig 4.22). Each is a sweep of [`Percolation`] scenes over one parameter, repeated over
 //! seeds, reduced with tamis-analysis and judged by [`trend`](super::trend). The sweep

@@ -1,7 +1,7 @@
-//! The percolation scene of chapter 4 (DIGEST §9), shared by every percolation figure and both
+//! The percolation scene of chapter 4 (Lominé 2007), shared by every percolation figure and both
 //! engines: a Powell bed of glass spheres (D = 16 mm, 5 % dispersion) in a laterally periodic
 //! box, a cube-shaped blob of N steel particles (D/d) one mean D above the bed top, released
-//! at rest; H_init = top − 2D; ⟨t⟩ = mean of t_exit − t_init (§9). The event-driven runs build
+//! at rest; H_init = top − 2D; ⟨t⟩ = mean of t_exit − t_init (§4.2.2). The event-driven runs build
 //! the system here from `tamis_packing`; the soft-sphere runs go through the facade's
 //! `tamis::scene::Scene` (its thesis defaults: LSD + Cundall–Strack, μ = 0.3, velocity Verlet,
 //! dt = t_c/100) with the same bed, blob and restitution parameters.
@@ -68,8 +68,8 @@ pub struct Percolation {
 }
 
 impl Percolation {
-    /// The thesis defaults (DIGEST §9): D/d = 10, H/D = 14, e_pg = 0.84, e_pp = 0.99; a
-    /// 10 D × 10 D base.
+    /// The thesis defaults (Lominé 2007 ch. 4, e.g. Fig 4.4): D/d = 10, H/D = 14, e_pg = 0.84,
+    /// e_pp = 0.99; a 10 D × 10 D base.
     pub fn thesis(n: usize, seed: u64) -> Self {
         Self {
             engine: Engine::Event,

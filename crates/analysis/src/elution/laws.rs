@@ -56,7 +56,8 @@ pub enum ElutionLaw {
     /// `C = (C₀/2)(1 + erf(V(t − ⟨t⟩)/(2√(D_∥⟨t⟩))))`. Bridgwater's single-particle law;
     /// assumes a Gaussian spread of arrival times of variance `2D_∥⟨t⟩/V²`.
     Diffusion,
-    /// (1.28), the full form of the printed (2.2) (DIGEST TYPO: its first term is missing):
+    /// (1.28), the full form of (2.2) (Lominé 2007 §2.4 prints (2.2) without its first term; see
+    /// docs/thesis.md, "(2.2) first term"):
     /// `C = (C₀/2)[erfc((x − Vt)/√(4D_∥t)) + e^{xV/D_∥} erfc((x + Vt)/√(4D_∥t))]`, the
     /// advection–dispersion equation (1.26) in a semi-infinite medium with a continuous
     /// injection at x = 0 (Van Genuchten & Alves 1982). With C₀ = 1 it is the inverse-Gaussian
@@ -67,8 +68,8 @@ pub enum ElutionLaw {
     /// `β = V√(1 + 4KD/V²)`. Parameters V, D_∥, C₀, R, K. V, K and C₀ enter only through β
     /// and `C₀e^{xV/(2D)}`, so C₀ must be held (the default) for V and K to be determined.
     Deposition,
-    /// (1.33) with the sign corrected (DIGEST TYPO: "−" before the last term), retardation R and
-    /// zero-order production γ (1.32):
+    /// (1.33) with the sign corrected ("−" before the last term, where Lominé 2007 §1.5.1 prints
+    /// "+"; see docs/thesis.md, "(1.33) sign"), retardation R and zero-order production γ (1.32):
     /// `C = (C₀/2)[erfc(a) + e^{Vx/D} erfc(b)] + (γ/R)[t + (Rx−Vt)/(2V) erfc(a) − (Rx+Vt)/(2V) e^{Vx/D} erfc(b)]`,
     /// `a = (Rx−Vt)/√(4DRt)`, `b = (Rx+Vt)/√(4DRt)`. Parameters V, D_∥, C₀, R, γ.
     Production,

@@ -3,9 +3,9 @@
 //! lands) or dispersed (uniform through the bed's pore space).
 //!
 //! The bed is a jittered FCC lattice dilated by 6 % (packing fraction ≈ 0.62, close to the
-//! Powell beds' 0.60, DIGEST §4) rather than a Powell packing, so that the benches do not depend
-//! on the packing crate; the neighbour-search cost depends on density and size ratio, not on the
-//! exact bed structure.
+//! Powell beds' 0.60, Lominé 2007 §3.3) rather than a Powell packing, so that the benches do not
+//! depend on the packing crate; the neighbour-search cost depends on density and size ratio, not
+//! on the exact bed structure.
 #![allow(dead_code)]
 
 use rand::{RngExt, SeedableRng};

@@ -7,7 +7,8 @@ use crate::{Effective, NormalLaw};
 /// Walton–Braun normal law (3.34): F = k₁ δ while loading (dδ/dt ≥ 0), F = k₂ (δ − δ₀) while
 /// unloading (dδ/dt < 0), with **k₁ ≤ k₂** (the thesis text says the approach stiffness is the
 /// larger one; that contradicts k₁ < k₂ and e_n = √(k₁/k₂), so the loading stiffness k₁ is the
-/// smaller, DIGEST TYPO). δ₀ = δ_max (1 − k₁/k₂) follows from continuity at δ_max.
+/// smaller; Lominé 2007 §3.5.2, see docs/thesis.md, "Walton–Braun stiffnesses").
+/// δ₀ = δ_max (1 − k₁/k₂) follows from continuity at δ_max.
 ///
 /// Closed forms for a binary collision: t_c = (π/2)(√(m_ij/k₁) + √(m_ij/k₂)) (3.35) and
 /// e_n = √(k₁/k₂).
@@ -18,8 +19,8 @@ use crate::{Effective, NormalLaw};
 /// - reloading before the contact has ended goes back up k₂ (δ − δ₀) until it meets k₁ δ,
 ///   then follows k₁ δ (path (b));
 /// - (f) reloading after the contact has ended but before full separation (0 < δ < δ₀)
-///   follows k₂ (δ − δ′) from the overlap δ′ where reloading starts (DIGEST AMBIG: read as
-///   that overlap) until it meets k₁ δ, then k₁ δ;
+///   follows k₂ (δ − δ′) from the overlap δ′ where reloading starts (the thesis does not
+///   define δ′; see docs/thesis.md, "Walton–Braun path (f)") until it meets k₁ δ, then k₁ δ;
 /// - after full separation (δ ≤ 0) the engine drops the history, so a new contact restarts on
 ///   k₁ δ with no plastic memory.
 ///
