@@ -1,4 +1,4 @@
-//! Powell deposition speed (issue 2: 100,000 spheres in under 10 s on the 2-core machine).
+//! Powell deposition speed (target: 100,000 spheres in under 10 s on a 2-core machine).
 //!
 //! `cargo bench -p tamis-packing --bench packing -- --warm-up-time 1 --measurement-time 3`
 

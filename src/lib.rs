@@ -1,8 +1,9 @@
 //! # tamis
 //!
 //! Granular flows through porous media, after F. Lominé's 2007 thesis *Écoulements de
-//! particules dans un milieu poreux*. This facade re-exports the member crates; scenes and
-//! experiment drivers live here as the engines land.
+//! particules dans un milieu poreux*. This facade re-exports the member crates and holds the
+//! scene description ([`scene`]), the percolation driver ([`percolation`]) and LAMMPS data-file
+//! input ([`io`]).
 #![warn(missing_docs)]
 
 pub use tamis_analysis as analysis;

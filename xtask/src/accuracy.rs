@@ -536,7 +536,7 @@ fn markdown(table: &[(CaseInfo, Vec<Row>)], drift: &[(&str, (f64, f64))], quick:
          {:.1e}); at t_c/10, {:.1e} and {:.1e}. For comparison `stormer` has {:.1e} / {:.1e} at t_c/100 and {:.1e} / {:.1e} \
          at t_c/10, and `vv-half` {:.1e} / {:.1e} at t_c/100. Why:\n\n\
          - the dashpot needs a good force-time velocity: `vv-half` hands it v(t+dt/2) and its e_n bias at t_c/100 is \
-           {:.1e} (the issue quotes about 1.2e-3 at e_n = 0.5), above the 1e-3 target; its t_c bias is {:.1e};\n\
+           {:.1e}, above the 1e-3 target; its t_c bias is {:.1e};\n\
          - the Gear predicted velocity is better than the Verlet extrapolation at coarse steps: on the LSD as printed the \
            e_n bias at t_c/10 is {:.1e} for `{default}` against {:.1e} for `stormer`; K = 4, 5 and 6 all meet both \
            targets for every law from t_c/50 on, with costs within the timing noise of each other;\n\

@@ -352,7 +352,7 @@ mod tests {
     }
 
     #[test]
-    fn schwager_poschel_values_of_the_issue() {
+    fn schwager_poschel_reference_values() {
         for &(e32, expected) in &[(0.1, 0.25), (0.5, 0.55), (0.84, 0.845)] {
             let nu = lsd_damping(e32, K, M).unwrap();
             let e = lsd_no_attraction_restitution(K, nu, M);

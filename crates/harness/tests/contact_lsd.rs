@@ -102,7 +102,7 @@ fn lsd_with_fix_matches_schwager_poschel() {
 }
 
 #[test]
-fn issue_values_of_the_fix() {
+fn schwager_poschel_values_of_the_fix() {
     let m = body().mass;
     for &(e32, expected) in &[(0.1, 0.25), (0.5, 0.55), (0.84, 0.845)] {
         let law = LsdNoAttraction::from_restitution(e32, K_N, m, Targeting::Thesis).unwrap();
@@ -110,7 +110,7 @@ fn issue_values_of_the_fix() {
         let r = impact(Geometry::SpherePlane, law, 1.0, t_c / 100.0);
         assert!(
             (r.restitution - expected).abs() < 5e-3,
-            "(3.32) = {e32}: measured {}, issue quotes {expected}",
+            "(3.32) = {e32}: measured {}, Schwager & Pöschel give {expected}",
             r.restitution
         );
     }

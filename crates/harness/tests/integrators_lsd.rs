@@ -1,6 +1,6 @@
-//! The engine default integrator against the LSD closed forms (3.30), (3.32) at dt = t_c/100
-//! (issue 7 "Must show"), the effect of the force-time velocity estimate, the time-step check,
-//! and stability over impact speeds from 1e-6 to 10 m/s.
+//! The engine default integrator against the LSD closed forms (3.30), (3.32) at dt = t_c/100,
+//! the effect of the force-time velocity estimate, the time-step check, and stability over
+//! impact speeds from 1e-6 to 10 m/s.
 
 use tamis_contact::{Hertz, Lsd, derive};
 use tamis_harness::{Body, Geometry, HarnessError, Impact, Law};
@@ -36,7 +36,7 @@ fn stats<I: Integrator + Default>(e: f64, div: f64) -> (f64, f64, f64) {
     (bias, bias_t, spread)
 }
 
-/// Issue 7: with the engine default at dt = t_c/100, the LSD as printed gives e_n within
+/// With the engine default at dt = t_c/100, the LSD as printed gives e_n within
 /// 1e-3 of (3.32) for e_n ∈ [0.5, 0.99] and within 1e-2 for [0.1, 0.5), and t_c within 1 % of
 /// (3.30) — as a bias over contact-onset phases. The per-collision spread is larger (the
 /// dashpot's force jump at the onset is an O(dt) impulse error whose sign depends on the
@@ -64,7 +64,7 @@ fn default_integrator_meets_the_lsd_closed_forms_at_t_c_over_100() {
 #[test]
 fn half_step_velocity_misses_the_dashpot() {
     // Velocity Verlet handing v(t + dt/2) to the dashpot is biased by about 1.3e-3 at
-    // e_n = 0.5 and dt = t_c/100 (the issue quotes ~1.2e-3) — the reason the engine default is
+    // e_n = 0.5 and dt = t_c/100 — the reason the engine default is
     // not plain velocity Verlet.
     let (half, _, _) = stats::<VelocityVerlet<HalfStep, false>>(0.5, 100.0);
     let (default, _, _) = stats::<EngineDefault<false>>(0.5, 100.0);

@@ -1,4 +1,4 @@
-//! Checkpoint and restart for every integrator the engine offers (issue 5, item 6): a frictional
+//! Checkpoint and restart for every integrator the engine offers: a frictional
 //! scene with rotation, particle–grain and particle–particle contacts, run N steps
 //! uninterrupted and N/2 + checkpoint + restore + N/2, must end bit for bit in the same state.
 
