@@ -1,7 +1,8 @@
 //! The peers' LAMMPS/LIGGGHTS data files as a scene's initial state: read a real file from
-//! `shared/peers/scenes/` (beside the checkout), convert, write back, read again.
-//! When the shared directory is absent (a bare clone), the test writes a small file of the same
-//! format itself, so it always runs.
+//! `peers/scenes/` of the shared directory, convert, write back, read again.
+//! The shared directory is `$TAMIS_SHARED` when that is set, else `shared/` beside the checkout
+//! (`../shared` from the manifest) or inside it. When none holds the file (a bare clone), the
+//! test writes a small file of the same format itself, so it always runs.
 
 use std::path::PathBuf;
 
@@ -10,12 +11,14 @@ use tamis::percolation::peer_scene;
 use tamis_core::PairProps;
 
 fn peers_scene_file() -> PathBuf {
+    const FILE: &str = "peers/scenes/scene_blob_1000.data";
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    for cand in [
-        root.join("../shared/peers/scenes/scene_blob_1000.data"),
-        root.join("shared/peers/scenes/scene_blob_1000.data"),
-        PathBuf::from("/work/shared/peers/scenes/scene_blob_1000.data"),
-    ] {
+    let shared = std::env::var_os("TAMIS_SHARED").map(PathBuf::from);
+    for dir in shared
+        .into_iter()
+        .chain([root.join("../shared"), root.join("shared")])
+    {
+        let cand = dir.join(FILE);
         if cand.is_file() {
             return cand;
         }
