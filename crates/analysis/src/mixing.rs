@@ -3,17 +3,18 @@
 //! the Rose(–Robinson) index M (5.15) and the plateau M_∞ of M(t) (Figs 5.7–5.11).
 //!
 //! **Half-circles (Lominé 2007 §5.2.1 does not define the half-planes; see docs/thesis.md,
-//! "Half-planes").** Particles are ordered by the signed radius
-//! `l = sgn(x′)·√(x′² + y′²)`, with `(x′, y′)` the horizontal position relative to the bed axis
-//! and `x′` along the line joining the two blob centres (the `direction` option; `sgn(0) = +`).
+//! "Half-planes").** Particles are ordered by the signed radius `l = sgn(x′)·√(x′² + y′²)`,
+//! with `(x′, y′)` the horizontal position relative to the bed axis and `x′` along the line
+//! joining the two blob centres (the `direction` option; `sgn(0) = +`).
 //! Consecutive particles in this order fill half-annuli on either side of the symmetry plane,
 //! so particles on opposite sides are never pooled into one sample (the reason the thesis gives
 //! for half-circles).
 //!
-//! **Discrete particles (rounding, resolved here).** Exact equal masses m₀ are impossible with
-//! whole particles. The number of samples is `K = round(M_tot/m₀)` (≥ 2) and the nominal
-//! sample mass `m₀′ = M_tot/K`; each particle goes, whole, to the sample containing the midpoint
-//! of its mass interval in the cumulative mass along `l`. Every sample then holds m₀′ to
+//! **Discrete particles (rounding; see docs/thesis.md, "Sample mass m₀").** Exact equal
+//! masses m₀ are impossible with whole particles. The number of samples is
+//! `K = round(M_tot/m₀)` (≥ 2) and the nominal sample mass `m₀′ = M_tot/K`; each particle goes,
+//! whole, to the sample containing the midpoint of its mass interval in the cumulative mass
+//! along `l`. Every sample then holds m₀′ to
 //! within one particle mass. Concentrations use the sample's actual mass,
 //! `c_a = m_a/(m_a + m_b)`, so they stay within [0, 1] ((5.13) divides by m₀).
 
@@ -48,7 +49,8 @@ impl<'a> Species<'a> {
 /// How many equal-mass samples.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub enum Sampling {
-    /// `K = max(2, round(√N))` samples for N particles in all (about √N particles each).
+    /// `K = max(2, round(√N))` samples for N particles in all (about √N particles each; the
+    /// thesis gives no m₀).
     Auto,
     /// Target sample mass m₀ (same unit as the particle masses), `m_min < m₀ < M_a` (5.11).
     SampleMass(f64),

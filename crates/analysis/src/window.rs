@@ -1,6 +1,7 @@
 //! Automatic choice of the time window over which a series is linear in time: the diffusive
 //! window of ⟨ΔR²⟩, ⟨Δz²⟩ (thesis Figs 4.27–4.28) and the stationary part of the mean altitude
-//! (Fig 4.2).
+//! (Fig 4.2). The thesis does not say how it chose its windows (see docs/thesis.md,
+//! "Diffusive window").
 //!
 //! **Algorithm.** The window always ends at the last usable sample `e` (the caller cuts the
 //! series before the first exit, where the statistics become biased). Its start is the

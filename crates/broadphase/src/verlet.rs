@@ -30,7 +30,7 @@ use crate::{
     SearchConfig, SearchStats, SortedBins,
 };
 
-/// When a Verlet list is rebuilt.
+/// When a Verlet list is rebuilt (see docs/thesis.md, "Verlet rebuild rule").
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum VerletRule {
     /// Rebuild once any displacement exceeds `skin/2` (guaranteed; thesis's `Δr`).

@@ -6,7 +6,7 @@
 //!   Schwager & Pöschel (2007, Granular Matter 9:465) and their numerical inversion, with
 //!   [`Targeting`] choosing between the thesis's way and the exact target;
 //! - tangential spring: k_t (3.47) and ν_t ("a law like (3.44) with k_n replaced by k_t",
-//!   [`TangentialDamping`] settles the AMBIG);
+//!   [`TangentialDamping`] chooses the reading; see docs/thesis.md, "ν_t");
 //! - Hertz: stiffness from E and ν (3.21), collision time and maximum overlap; the
 //!   small-dissipation restitution of viscoelastic Hertz (3.22).
 //!
@@ -18,7 +18,8 @@ use std::f64::consts::PI;
 use crate::error::{ContactError, positive, restitution};
 
 /// How a scene turns its target restitution e_n into the damping of an LSD law **with** the
-/// max(0, ·) fix (3.33). For the law as printed (3.27) both are the same, (3.44).
+/// max(0, ·) fix (3.33). For the law as printed (3.27) both are the same, (3.44). See
+/// docs/thesis.md, "LSD form and damping".
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum Targeting {
     /// (3.44), as the thesis did: the clamped law then realises a *higher* restitution than

@@ -29,7 +29,8 @@ pub struct Plane {
 
 /// The rest rule: a particle whose post-collision speed stays below the stop rule's
 /// `rest_speed` (bounce height `rest_speed²/(2g)`) for `collisions` consecutive collisions is
-/// put to rest where it is — it becomes an immobile obstacle — and reported as trapped.
+/// put to rest where it is — it becomes an immobile obstacle — and reported as trapped. The
+/// thesis has no such rule (see docs/thesis.md, "Termination and trapped particles").
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct RestRule {
     /// Consecutive low-speed collisions before a particle is put to rest.
@@ -68,7 +69,8 @@ impl Default for StallRule {
 pub struct EventConfig {
     /// Quartic root method for moving–fixed contacts.
     pub root_method: RootMethod,
-    /// Integrate angular velocities and use e_t (off in the thesis).
+    /// Integrate angular velocities and use e_t (off in the thesis; see docs/thesis.md, "ED
+    /// rotation and e_t").
     pub rotation: bool,
     /// TC model duration t_c, s (3.17); 0 disables it.
     ///
@@ -81,7 +83,8 @@ pub struct EventConfig {
     /// Pair rule of the TC model.
     pub tc_pair_rule: TcPairRule,
     /// Particle–particle collisions through the lateral periodic boundary (the thesis says no:
-    /// only spheres in the same periodic copy collide, Lominé 2007 §3.4.3).
+    /// only spheres in the same periodic copy collide, Lominé 2007 §3.4.3; see docs/thesis.md,
+    /// "ED periodicity").
     pub periodic_pairs: bool,
     /// Gravitational acceleration along −z, m/s² (> 0).
     pub gravity: f64,

@@ -6,11 +6,12 @@
 //! `J = −m_ij (1 + e_n) V^n − m_ij (2/7)(1 + e_t) V^t` with `m_ij⁻¹ = m_i⁻¹ + m_j⁻¹`, and
 //! (3.10) gives `V'_i = V_i + J/m_i`, `V'_j = V_j − J/m_j`,
 //! `ω'_{i,j} = ω_{i,j} + (2 R/(7 I)) m_ij (1 + e_t) (n × V^t)` — with the `n ×` that the thesis's
-//! printed w' lines drop (TYPO). A fixed bed sphere has infinite mass: `m_ij = m_i`.
+//! printed w' lines drop (see docs/thesis.md, "(3.10) n ×"). A fixed bed sphere has infinite
+//! mass: `m_ij = m_i`.
 //!
-//! Without rotation (the thesis's production rule) only the normal part acts: `e_t = −1`,
-//! `ω ≡ 0`. The choice is a const generic, so the rotation-free kernel carries no tangential
-//! arithmetic.
+//! Without rotation (the thesis's production rule; see docs/thesis.md, "ED rotation and e_t")
+//! only the normal part acts: `e_t = −1`, `ω ≡ 0`. The choice is a const generic, so the
+//! rotation-free kernel carries no tangential arithmetic.
 
 use glam::DVec3;
 

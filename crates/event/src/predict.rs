@@ -3,9 +3,11 @@
 //! - Moving–moving: both spheres feel the same gravity, so their relative motion is straight
 //!   and `|r_ij + v_ij τ|² = σ²` is the quadratic (3.12). Partners carry their own local times;
 //!   [`flight`] brings one to the other's time with `r_j(t_i) = r_j(t_j) + (t_i − t_j) v_j +
-//!   ½ (t_i − t_j)² a` (the printed (3.12) drops the `(t_i − t_j)` factor on `v_j`: TYPO).
+//!   ½ (t_i − t_j)² a` (the printed (3.12) drops the `(t_i − t_j)` factor on `v_j`; see
+//!   docs/thesis.md, "(3.12) flight of j").
 //! - Moving–fixed: `|r + v τ + ½ a τ²|² = σ²` is the quartic (3.13); in monic form its linear
-//!   coefficient is `8 (r·v)/a²` (the printed "8 (t_e − t_i)" is a TYPO for 8τ).
+//!   coefficient is `8 (r·v)/a²` (the printed "8 (t_e − t_i)" is a misprint for 8τ; see
+//!   docs/thesis.md, "(3.13) linear term").
 //! - Moving–plane, exit floor and cell faces: quadratics in τ solved in cancellation-free form.
 //!
 //! Every contact time obeys the overlap-and-approach rule (Bannerman et al. 2014): the earliest

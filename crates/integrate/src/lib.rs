@@ -81,7 +81,8 @@ pub use stormer::Stormer;
 pub use velocity_verlet::{FullStep, HalfStep, VelocityEstimate, VelocityVerlet};
 
 /// The engine default: 4-value Gear predictor–corrector (see the crate docs and
-/// `docs/accuracy/contact.md`).
+/// `docs/accuracy/contact.md`; the thesis does not say which integrator it used, see
+/// docs/thesis.md, "MD integrator").
 pub type EngineDefault<const ROT: bool> = Gear<4, ROT>;
 
 /// Errors of this crate.

@@ -2,7 +2,8 @@
 //!
 //! Built with the same Powell method at the dilated diameter `d* = d + ε`, then every diameter
 //! is reset to `d`: no two particles touch at t = 0 (each pair keeps a gap ≥ ε), as the
-//! event-driven method requires. Our choices for the thesis' open points:
+//! event-driven method requires. The choices for the points the thesis leaves open (see
+//! docs/thesis.md, "Blob ε", "Bed top" and "Two blobs: l_sep"):
 //!
 //! - **Cube shape**: a monodisperse Powell packing is grown in a laterally periodic box a little
 //!   wider than the cube side `a = (N π d*³ / (6 φ))^{1/3}` (φ ≈ 0.59) and the `N` particles
@@ -35,7 +36,8 @@ pub struct BlobParams {
     /// Particle diameter `d`, m.
     pub diameter: f64,
     /// Dilation `ε` used while packing (`d* = d + ε`), m; `0 < ε ≤ d`. The thesis only says
-    /// "very small"; `d / 100` is a sensible default ([`BlobParams::new`]).
+    /// "very small"; `d / 100` is the default ([`BlobParams::new`]; see docs/thesis.md,
+    /// "Blob ε").
     pub epsilon: f64,
     /// Horizontal position of the blob centre `(x, y)`, m.
     pub centre_xy: (f64, f64),

@@ -328,7 +328,8 @@ impl Packing {
         self.centers.is_empty()
     }
 
-    /// Top of the packing, `max(z + r)`, m — the "bed top" used for the blob gap.
+    /// Top of the packing, `max(z + r)`, m — the "bed top" used for the blob gap (see
+    /// docs/thesis.md, "Bed top").
     pub fn top(&self) -> f64 {
         self.report.top
     }

@@ -6,7 +6,8 @@
 //! **Scene.** The facade's two-blob [`Scene`]: blob 1 of N steel particles d = D/10 and blob 2
 //! of N₂ = round(N (d/d₂)³) steel particles d₂ (equal volume and mass, Table 5.1), side by side
 //! along x with the face-to-face gap l_sep, symmetric about the bed axis, one D above the bed;
-//! the chapter-4 bed and restitutions (the thesis does not restate them for chapter 5).
+//! the chapter-4 bed and restitutions (the thesis does not restate them for chapter 5; see
+//! docs/thesis.md, "Chapter 5 parameters").
 //!
 //! **Engine.** The event-driven engine (`tamis_event`, TC t_c = 1 µs, rest rule on), although
 //! the thesis uses MD for chapter 5: these blobs are dilute (N_p = 25 and 63, both species

@@ -17,7 +17,8 @@ pub enum Weighting {
     #[default]
     Uniform,
     /// Points with `t ≤ until` (s) get weight `factor` (> 0), the others 1: the thesis's "more
-    /// weight to short transit times" (Fig 2.11, which does not give its weights).
+    /// weight to short transit times" (Fig 2.11, which does not give its weights; see
+    /// docs/thesis.md, "Short-time weighting").
     ShortTimes {
         /// Time up to which points are up-weighted, s.
         until: f64,

@@ -65,8 +65,9 @@ pub enum ElutionLaw {
     Advection,
     /// (1.31), advection–dispersion with retardation R and first-order deposition K (1.29):
     /// `C = (C₀/2)[e^{x(V−β)/(2D)} erfc((Rx − βt)/√(4DRt)) + e^{x(V+β)/(2D)} erfc((Rx + βt)/√(4DRt))]`,
-    /// `β = V√(1 + 4KD/V²)`. Parameters V, D_∥, C₀, R, K. V, K and C₀ enter only through β
-    /// and `C₀e^{xV/(2D)}`, so C₀ must be held (the default) for V and K to be determined.
+    /// `β = V√(1 + 4KD/V²)` (the H of (1.24) without its stray x; see docs/thesis.md, "(1.24)
+    /// stray x"). Parameters V, D_∥, C₀, R, K. V, K and C₀ enter only through β and
+    /// `C₀e^{xV/(2D)}`, so C₀ must be held (the default) for V and K to be determined.
     Deposition,
     /// (1.33) with the sign corrected ("−" before the last term, where Lominé 2007 §1.5.1 prints
     /// "+"; see docs/thesis.md, "(1.33) sign"), retardation R and zero-order production γ (1.32):

@@ -5,7 +5,8 @@ use tamis_core::DVec3;
 
 /// Coulomb friction F_t = −μ F_n t (3.36), t = V^t/|V^t| (3.19).
 ///
-/// (3.36) is indeterminate at V^t = 0; it is regularised by a linear ramp below the slip speed
+/// (3.36) is indeterminate at V^t = 0 (see docs/thesis.md, "Coulomb at V^t = 0"); it is
+/// regularised by a linear ramp below the slip speed
 /// `v_reg` (m/s): F_t = −μ F_n V^t / max(|V^t|, v_reg). The ramp keeps |F_t| ≤ μ F_n, gives
 /// F_t = 0 at V^t = 0 and removes the sign chatter of the bare law; pick `v_reg` well below
 /// the slip speeds of interest (e.g. 1e-6 m/s). No static friction, no history.

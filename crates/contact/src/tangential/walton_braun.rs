@@ -21,8 +21,9 @@ use tamis_core::DVec3;
 /// axis loads with the initial stiffness k_t⁰ and turns the axis towards it (so gross sliding
 /// in a new direction ends up opposing the new slip), the Coulomb cap bounding the whole
 /// vector. The law is therefore exact for impacts whose tangential motion stays in one plane
-/// (all the Chung & Ooi 2011 cases) and a reasonable generalisation otherwise (DERIVED here,
-/// not in the thesis). When the load returns to zero the axis is re-aimed along the slip.
+/// (all the Chung & Ooi 2011 cases) and a reasonable generalisation otherwise (derived here,
+/// not in the thesis; see docs/thesis.md, "Walton–Braun tangential in 3D"). When the load
+/// returns to zero the axis is re-aimed along the slip.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct WaltonBraunTangential {
     /// Initial tangential stiffness k_t⁰, N/m.

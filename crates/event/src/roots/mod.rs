@@ -60,7 +60,8 @@ impl RootSet {
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub enum RootMethod {
     /// Root isolation between turning points + safeguarded Newton/bisection (default; never
-    /// changes variables, so small roots keep their relative accuracy).
+    /// changes variables, so small roots keep their relative accuracy; see docs/thesis.md,
+    /// "Quartic roots").
     #[default]
     Isolate,
     /// Ferrari's resolvent-cubic closed form.
