@@ -2,17 +2,19 @@
 //! samples along half-circles (5.11)–(5.14), the Lacey bounds σ₀² (5.2)–(5.6) and σ_R² (5.7),
 //! the Rose(–Robinson) index M (5.15) and the plateau M_∞ of M(t) (Figs 5.7–5.11).
 //!
-//! **Half-circles (DIGEST AMBIG, resolved here).** Particles are ordered by the signed radius
-//! `l = sgn(x′)·√(x′² + y′²)`, with `(x′, y′)` the horizontal position relative to the bed axis
-//! and `x′` along the line joining the two blob centres (the `direction` option; `sgn(0) = +`).
+//! **Half-circles (Lominé 2007 §5.2.1 does not define the half-planes; see docs/thesis.md,
+//! "Half-planes").** Particles are ordered by the signed radius `l = sgn(x′)·√(x′² + y′²)`,
+//! with `(x′, y′)` the horizontal position relative to the bed axis and `x′` along the line
+//! joining the two blob centres (the `direction` option; `sgn(0) = +`).
 //! Consecutive particles in this order fill half-annuli on either side of the symmetry plane,
 //! so particles on opposite sides are never pooled into one sample (the reason the thesis gives
 //! for half-circles).
 //!
-//! **Discrete particles (rounding, resolved here).** Exact equal masses m₀ are impossible with
-//! whole particles. The number of samples is `K = round(M_tot/m₀)` (≥ 2) and the nominal
-//! sample mass `m₀′ = M_tot/K`; each particle goes, whole, to the sample containing the midpoint
-//! of its mass interval in the cumulative mass along `l`. Every sample then holds m₀′ to
+//! **Discrete particles (rounding; see docs/thesis.md, "Sample mass m₀").** Exact equal
+//! masses m₀ are impossible with whole particles. The number of samples is
+//! `K = round(M_tot/m₀)` (≥ 2) and the nominal sample mass `m₀′ = M_tot/K`; each particle goes,
+//! whole, to the sample containing the midpoint of its mass interval in the cumulative mass
+//! along `l`. Every sample then holds m₀′ to
 //! within one particle mass. Concentrations use the sample's actual mass,
 //! `c_a = m_a/(m_a + m_b)`, so they stay within [0, 1] ((5.13) divides by m₀).
 
@@ -47,7 +49,8 @@ impl<'a> Species<'a> {
 /// How many equal-mass samples.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub enum Sampling {
-    /// `K = max(2, round(√N))` samples for N particles in all (about √N particles each).
+    /// `K = max(2, round(√N))` samples for N particles in all (about √N particles each; the
+    /// thesis gives no m₀).
     Auto,
     /// Target sample mass m₀ (same unit as the particle masses), `m_min < m₀ < M_a` (5.11).
     SampleMass(f64),
@@ -235,7 +238,8 @@ pub fn rose_index(
 
 /// Concentration of species a in bins of the signed half-circle coordinate l (module docs):
 /// `c_a = f_a/(f_a + f_b)` (5.10), with `f = m(bin)/M` the normalised mass distributions, which
-/// is (5.9) with its denominator corrected to `m_b/M_b` (DIGEST TYPO). Returns
+/// is (5.9) with its denominator corrected to `m_b/M_b` (Lominé 2007 §5.2.1 prints `m_b/M_a`;
+/// see docs/thesis.md, "(5.9) denominator"). Returns
 /// `(bin centre l, c_a)` for the non-empty bins among `bins` equal bins spanning the data.
 ///
 /// # Errors

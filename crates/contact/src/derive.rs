@@ -6,7 +6,7 @@
 //!   Schwager & Pöschel (2007, Granular Matter 9:465) and their numerical inversion, with
 //!   [`Targeting`] choosing between the thesis's way and the exact target;
 //! - tangential spring: k_t (3.47) and ν_t ("a law like (3.44) with k_n replaced by k_t",
-//!   [`TangentialDamping`] settles the AMBIG);
+//!   [`TangentialDamping`] chooses the reading; see docs/thesis.md, "ν_t");
 //! - Hertz: stiffness from E and ν (3.21), collision time and maximum overlap; the
 //!   small-dissipation restitution of viscoelastic Hertz (3.22).
 //!
@@ -18,7 +18,8 @@ use std::f64::consts::PI;
 use crate::error::{ContactError, positive, restitution};
 
 /// How a scene turns its target restitution e_n into the damping of an LSD law **with** the
-/// max(0, ·) fix (3.33). For the law as printed (3.27) both are the same, (3.44).
+/// max(0, ·) fix (3.33). For the law as printed (3.27) both are the same, (3.44). See
+/// docs/thesis.md, "LSD form and damping".
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum Targeting {
     /// (3.44), as the thesis did: the clamped law then realises a *higher* restitution than
@@ -31,8 +32,8 @@ pub enum Targeting {
     Exact,
 }
 
-/// How ν_t is derived for the viscous Cundall–Strack law. The thesis (§3.5.3) says only "by a
-/// law like (3.44) with k_n replaced by k_t" (DIGEST AMBIG).
+/// How ν_t is derived for the viscous Cundall–Strack law. Lominé 2007 §3.5.3 says only "by a
+/// law like (3.44) with k_n replaced by k_t" (see docs/thesis.md, "ν_t").
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum TangentialDamping {
     /// The literal reading: ν_t = −2 √(k_t m_ij) ln e_n / √(ln² e_n + π²).
@@ -56,7 +57,8 @@ pub fn lsd_contact_time(e_n: f64, k_n: f64, m_ij: f64) -> Result<f64, ContactErr
     Ok(((PI * PI + l * l) * m_ij / k_n).sqrt())
 }
 
-/// LSD damping for restitution e_n (3.44), sign-corrected (DIGEST TYPO: ln e_n < 0):
+/// LSD damping for restitution e_n (3.44), sign-corrected (Lominé 2007 §3.5.3 prints it without
+/// the minus sign, but ln e_n < 0; see docs/thesis.md, "(3.44) sign"):
 /// ν_n = −2 √(k_n m_ij) ln e_n / √(ln² e_n + π²), N·s/m.
 ///
 /// # Errors
@@ -324,7 +326,8 @@ mod tests {
 
     #[test]
     fn thesis_derived_contact_times() {
-        // DIGEST §6: steel d = 1 mm, t_c(pp, 0.99) ≈ 6.35e-6 s (m_ij = m/2), t_c(pg, 0.84) ≈ 1.42e-5 s.
+        // (3.43) with the k_npp, k_npg of Lominé 2007 §3.5.3 for steel, d = 1 mm:
+        // t_c(pp, 0.99) ≈ 6.35e-6 s (m_ij = m/2), t_c(pg, 0.84) ≈ 1.42e-5 s.
         let pp = lsd_contact_time(0.99, 5e5, M / 2.0).unwrap();
         let pg = lsd_contact_time(0.84, 2e5, M).unwrap();
         assert!((pp - 6.35e-6).abs() < 0.01e-6, "{pp}");
@@ -350,7 +353,7 @@ mod tests {
     }
 
     #[test]
-    fn schwager_poschel_values_of_the_issue() {
+    fn schwager_poschel_reference_values() {
         for &(e32, expected) in &[(0.1, 0.25), (0.5, 0.55), (0.84, 0.845)] {
             let nu = lsd_damping(e32, K, M).unwrap();
             let e = lsd_no_attraction_restitution(K, nu, M);

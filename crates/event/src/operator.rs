@@ -1,4 +1,4 @@
-//! The inelastic hard-sphere collision operator (thesis (3.1)–(3.10), DIGEST §5).
+//! The inelastic hard-sphere collision operator (Lominé 2007 §3.4.2, eqs. (3.1)–(3.10)).
 //!
 //! With `n = (r_i − r_j)/|r_i − r_j|` (3.1), the contact-point relative velocity (3.2) is
 //! `V_r = V_i − V_j − (R_i ω_i + R_j ω_j) × n`, split into `V^n = (V_r·n) n` (3.3) and
@@ -6,11 +6,12 @@
 //! `J = −m_ij (1 + e_n) V^n − m_ij (2/7)(1 + e_t) V^t` with `m_ij⁻¹ = m_i⁻¹ + m_j⁻¹`, and
 //! (3.10) gives `V'_i = V_i + J/m_i`, `V'_j = V_j − J/m_j`,
 //! `ω'_{i,j} = ω_{i,j} + (2 R/(7 I)) m_ij (1 + e_t) (n × V^t)` — with the `n ×` that the thesis's
-//! printed w' lines drop (TYPO). A fixed bed sphere has infinite mass: `m_ij = m_i`.
+//! printed w' lines drop (see docs/thesis.md, "(3.10) n ×"). A fixed bed sphere has infinite
+//! mass: `m_ij = m_i`.
 //!
-//! Without rotation (the thesis's production rule) only the normal part acts: `e_t = −1`,
-//! `ω ≡ 0`. The choice is a const generic, so the rotation-free kernel carries no tangential
-//! arithmetic.
+//! Without rotation (the thesis's production rule; see docs/thesis.md, "ED rotation and e_t")
+//! only the normal part acts: `e_t = −1`, `ω ≡ 0`. The choice is a const generic, so the
+//! rotation-free kernel carries no tangential arithmetic.
 
 use glam::DVec3;
 

@@ -1,4 +1,4 @@
-//! Mixing of two blobs by the bed (thesis chapter 5, DIGEST §10): the Rose index M(t) (5.15)
+//! Mixing of two blobs by the bed (Lominé 2007, chapter 5): the Rose index M(t) (5.15)
 //! over equal-mass half-circle samples (5.11)–(5.14) rises to a plateau M_∞ (Fig 5.7), M_∞ ≈ 0.8
 //! whatever d/d₂ in 1.1–2.0 (Fig 5.9), the plateau comes sooner for a smaller separation l_sep
 //! (Fig 5.10) and M_∞ depends little on l_sep (Fig 5.11).
@@ -6,7 +6,8 @@
 //! **Scene.** The facade's two-blob [`Scene`]: blob 1 of N steel particles d = D/10 and blob 2
 //! of N₂ = round(N (d/d₂)³) steel particles d₂ (equal volume and mass, Table 5.1), side by side
 //! along x with the face-to-face gap l_sep, symmetric about the bed axis, one D above the bed;
-//! the chapter-4 bed and restitutions (the thesis does not restate them for chapter 5).
+//! the chapter-4 bed and restitutions (the thesis does not restate them for chapter 5; see
+//! docs/thesis.md, "Chapter 5 parameters").
 //!
 //! **Engine.** The event-driven engine (`tamis_event`, TC t_c = 1 µs, rest rule on), although
 //! the thesis uses MD for chapter 5: these blobs are dilute (N_p = 25 and 63, both species
