@@ -2,8 +2,8 @@
 //!
 //! Granular flows through porous media, after F. Lominé's 2007 thesis *Écoulements de
 //! particules dans un milieu poreux*. This facade re-exports the member crates and holds the
-//! scene description ([`scene`]), the percolation driver ([`percolation`]) and LAMMPS data-file
-//! input ([`io`]).
+//! scene description ([`scene`]), the percolation driver ([`percolation`]), LAMMPS data-file
+//! input ([`io`]) and the cross-code comparison with LIGGGHTS ([`peers`]).
 #![warn(missing_docs)]
 
 pub use tamis_analysis as analysis;

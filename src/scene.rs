@@ -741,6 +741,31 @@ mod tests {
     }
 
     #[test]
+    fn the_peer_conventions_are_a_scene_key_that_reaches_the_engine() {
+        let t = small().to_toml().unwrap();
+        // A scene written before the key existed still loads, with the thesis's conventions.
+        let old: String = t
+            .lines()
+            .filter(|l| !l.contains("lever_arm") && !l.contains("spring ="))
+            .filter(|l| !l.contains("[contact.conventions]"))
+            .map(|l| format!("{l}\n"))
+            .collect();
+        let s = Scene::from_toml(&old).unwrap();
+        assert_eq!(s.contact.conventions, tamis_contact::Conventions::THESIS);
+        let t = t.replace("lever_arm = \"radius\"", "lever_arm = \"contact_point\"");
+        let t = t.replace("spring = \"rotate\"", "spring = \"project\"");
+        let s = Scene::from_toml(&t).unwrap();
+        assert_eq!(s.contact.conventions, tamis_contact::Conventions::LIGGGHTS);
+        assert_eq!(
+            s.build().unwrap().choice.conventions,
+            tamis_contact::Conventions::LIGGGHTS
+        );
+        let bad = t.replace("lever_arm = \"contact_point\"", "lever_arm = \"centre\"");
+        let e = Scene::from_toml(&bad).unwrap_err().to_string();
+        assert!(e.contains("radius") && e.contains("contact_point"), "{e}");
+    }
+
+    #[test]
     fn bad_values_name_value_and_bound() {
         let mut s = small();
         s.blobs[0].count = -5;

@@ -408,12 +408,13 @@ fn tamis_variant(o: &Opts, v: &Variant, event: bool) -> Result<Arrivals, String>
 fn liggghts_variant(o: &Opts, v: &Variant) -> Result<Arrivals, String> {
     let root = root();
     let path = scene_dir(&root).join(format!("liggghts_{}.csv", v.name));
-    if o.skip_liggghts || !wanted(o, v) {
-        return read_arrivals(&path);
-    }
     let work = root
         .join("target/peers-physics/scene/liggghts")
         .join(v.name);
+    // Without running LIGGGHTS, a finished run in the work folder still becomes its CSV.
+    if (o.skip_liggghts || !wanted(o, v)) && !work.join("done").is_file() {
+        return read_arrivals(&path);
+    }
     std::fs::create_dir_all(&work).map_err(|e| e.to_string())?;
     let peers = crate::peers::peers_dir()?;
     let deck = scene_dir(&root).join("in.arrivals");
@@ -478,12 +479,8 @@ fn liggghts_variant(o: &Opts, v: &Variant) -> Result<Arrivals, String> {
     };
     // No `.left` file: every sphere arrived (`write_dump` of an empty group is skipped).
     let left = read("arrivals.dump.left").unwrap_or_default();
-    let a = Arrivals::from_liggghts(
-        &read("arrivals.dump")?,
-        &left,
-        two_body::DT,
-    )
-    .map_err(|e| format!("liggghts {}: {e}", v.name))?;
+    let a = Arrivals::from_liggghts(&read("arrivals.dump")?, &left, two_body::DT)
+        .map_err(|e| format!("liggghts {}: {e}", v.name))?;
     let loop_s: f64 = read("log.txt")?
         .lines()
         .filter_map(|l| l.strip_prefix("Loop time of "))
@@ -607,6 +604,7 @@ const GREEN: RGBColor = RGBColor(44, 160, 44);
 fn scene_section(o: &Opts) -> Result<String, String> {
     let mut md = String::new();
     let mut sets = Vec::new();
+    let mut missing: Vec<String> = Vec::new();
     for friction in [true, false] {
         let vs: Vec<&Variant> = scene::VARIANTS
             .iter()
@@ -619,10 +617,18 @@ fn scene_section(o: &Opts) -> Result<String, String> {
         if o.tamis_only {
             continue;
         }
-        let l: Vec<Arrivals> = vs
-            .iter()
-            .map(|v| liggghts_variant(o, v))
-            .collect::<Result<_, _>>()?;
+        // With --skip-liggghts a member without a result is left out, and said so.
+        let mut l = Vec::new();
+        for v in &vs {
+            match liggghts_variant(o, v) {
+                Ok(a) => l.push(a),
+                Err(e) if o.skip_liggghts => {
+                    eprintln!("liggghts {}: left out ({e})", v.name);
+                    missing.push(format!("LIGGGHTS {}", v.name));
+                }
+                Err(e) => return Err(e),
+            }
+        }
         sets.push((friction, t, l));
     }
     // The event-driven engine, frictionless hard spheres, on the file's own state.
@@ -633,24 +639,31 @@ fn scene_section(o: &Opts) -> Result<String, String> {
     if o.tamis_only {
         return Ok(md);
     }
-    // Common horizon: the earliest end of a run that still had spheres inside.
-    let horizon = sets
-        .iter()
-        .flat_map(|(_, t, l)| t.iter().chain(l.iter()))
-        .chain(std::iter::once(&ev))
-        .filter(|a| a.not_arrived > 0)
-        .map(|a| a.end_time)
-        .fold(f64::INFINITY, f64::min);
-    let cut = |v: &mut Vec<Arrivals>| {
-        for a in v.iter_mut() {
-            *a = a.until(horizon);
-        }
+    // Common horizon of each set: the earliest end of a run that still had spheres inside
+    // (the event-driven run, frictionless hard spheres, is compared with the frictional set).
+    let horizon_of = |runs: &mut dyn Iterator<Item = &Arrivals>| {
+        runs.filter(|a| a.not_arrived > 0)
+            .map(|a| a.end_time)
+            .fold(f64::INFINITY, f64::min)
     };
-    for (_, t, l) in &mut sets {
-        cut(t);
-        cut(l);
+    let mut horizons = Vec::new();
+    let ev_raw = ev.clone();
+    let mut ev = ev;
+    for (friction, t, l) in &mut sets {
+        let mut all = t.iter().chain(l.iter());
+        let h = if *friction {
+            horizon_of(&mut all.chain(std::iter::once(&ev)))
+        } else {
+            horizon_of(&mut all)
+        };
+        for a in t.iter_mut().chain(l.iter_mut()) {
+            *a = a.until(h);
+        }
+        if *friction {
+            ev = ev.until(h);
+        }
+        horizons.push((*friction, h));
     }
-    let ev = ev.until(horizon);
     let _ = writeln!(
         md,
         "### The whole scene: floor-arrival times\n\n\
@@ -662,7 +675,30 @@ fn scene_section(o: &Opts) -> Result<String, String> {
          distances lie within it. LIGGGHTS checks arrivals every 2500 steps (0.5 ms) and stops at 5 s; every run is compared over the common horizon of the shortest one. Results \
          and the commands that produced them: `docs/peers/scene/*.csv`.\n"
     );
-    let _ = writeln!(md, "Common horizon of the comparison: {horizon:.3} s.\n");
+    for (friction, h) in &horizons {
+        let _ = writeln!(
+            md,
+            "Common horizon of the {} runs: {}.",
+            if *friction {
+                "frictional"
+            } else {
+                "frictionless"
+            },
+            if h.is_finite() {
+                format!("{h:.3} s")
+            } else {
+                "none (every sphere arrived in every run)".into()
+            }
+        );
+    }
+    md.push('\n');
+    if !missing.is_empty() {
+        let _ = writeln!(
+            md,
+            "Members without a result yet (left out below): {}.\n",
+            missing.join(", ")
+        );
+    }
     for (friction, t, l) in &sets {
         let label = if *friction {
             "μ = 0.3"
@@ -676,16 +712,14 @@ fn scene_section(o: &Opts) -> Result<String, String> {
         );
         let _ = writeln!(md, "{}", quantile_row("tamis (soft)", t));
         let _ = writeln!(md, "{}", quantile_row("LIGGGHTS 3.8", l));
-        if *friction {
-            let _ = writeln!(
-                md,
-                "{}",
-                quantile_row(
-                    "tamis (event-driven, μ = 0, no rotation)",
-                    std::slice::from_ref(&ev)
-                )
-            );
-        }
+        let _ = writeln!(
+            md,
+            "{}",
+            quantile_row(
+                "tamis (event-driven, μ = 0, no rotation)",
+                std::slice::from_ref(if *friction { &ev } else { &ev_raw })
+            )
+        );
         let (wt, wl, x) = (
             scene::pairwise_ks(t, None),
             scene::pairwise_ks(l, None),
@@ -728,26 +762,29 @@ fn scene_section(o: &Opts) -> Result<String, String> {
             )
         };
         let _ = writeln!(md, "- Verdict: {verdict}.\n");
-        if *friction {
-            let ks_ev_t: Vec<f64> = t
-                .iter()
-                .map(|a| tamis::analysis::stats::ks_distance(&a.seconds(), &ev.seconds()))
-                .collect();
-            let ks_ev_l: Vec<f64> = l
-                .iter()
-                .map(|a| tamis::analysis::stats::ks_distance(&a.seconds(), &ev.seconds()))
-                .collect();
-            let me = ev.mean().unwrap_or(f64::NAN);
+        {
+            let e = if *friction { &ev } else { &ev_raw };
+            let ks_to = |runs: &[Arrivals]| -> Vec<f64> {
+                runs.iter()
+                    .map(|a| tamis::analysis::stats::ks_distance(&a.seconds(), &e.seconds()))
+                    .collect()
+            };
+            let me = e.mean().unwrap_or(f64::NAN);
             let _ = writeln!(
                 md,
-                "- The event-driven engine (hard spheres: no friction, no rotation, instantaneous \
-                 binary contacts with the same e_pg and e_pp) on the same file: mean {:+.2} % from \
-                 tamis's soft engine and {:+.2} % from LIGGGHTS; KS distance {} to the tamis runs \
-                 and {} to the LIGGGHTS runs.\n",
+                "- The event-driven engine on the same file ({}): mean {:+.2} % from tamis's \
+                 soft engine and {:+.2} % from LIGGGHTS; KS distance {} to the tamis runs and {} \
+                 to the LIGGGHTS runs.\n",
+                if *friction {
+                    "hard spheres: no friction, no rotation, instantaneous binary contacts with \
+                     the same e_pg and e_pp"
+                } else {
+                    "the same frictionless physics but for hard, instantaneous binary contacts"
+                },
                 100.0 * (me - mt) / mt,
                 100.0 * (me - ml) / ml,
-                range(&ks_ev_t),
-                range(&ks_ev_l)
+                range(&ks_to(t)),
+                range(&ks_to(l))
             );
         }
         let name = if *friction {
@@ -760,9 +797,8 @@ fn scene_section(o: &Opts) -> Result<String, String> {
             ("tamis", BLUE, t.as_slice()),
             ("LIGGGHTS", RED, l.as_slice()),
         ];
-        if *friction {
-            series.push(("tamis event-driven", GREEN, std::slice::from_ref(&ev)));
-        }
+        let e = if *friction { &ev } else { &ev_raw };
+        series.push(("tamis event-driven", GREEN, std::slice::from_ref(e)));
         plot_arrivals(
             &path,
             &series,
