@@ -144,8 +144,10 @@ fn run_liggghts(case: &Case, work: &Path) -> Result<Outcome, String> {
 }
 
 fn liggghts_version() -> String {
+    // `liggghts -h` writes a log file where it runs: not in the checkout.
     Command::new("liggghts")
         .arg("-h")
+        .current_dir(std::env::temp_dir())
         .output()
         .ok()
         .and_then(|o| {
