@@ -751,8 +751,20 @@ fn scene_section(o: &Opts) -> Result<String, String> {
             "- Mean arrival time, tamis − LIGGGHTS: {:+.2} % of LIGGGHTS's.",
             100.0 * (mt - ml) / ml
         );
-        let verdict = if wt.is_empty() || wl.is_empty() {
-            "no within-code scatter to judge by (one run per code)".to_string()
+        let (_, se_t) = scene::ensemble_mean(t).unwrap_or((f64::NAN, f64::NAN));
+        let (_, se_l) = scene::ensemble_mean(l).unwrap_or((f64::NAN, f64::NAN));
+        let _ = writeln!(
+            md,
+            "- Difference of the means in units of its standard error: {:.1}.",
+            (mt - ml) / (se_t * se_t + se_l * se_l).sqrt()
+        );
+        // One or two within-code pairs are no estimate of a scatter.
+        let verdict = if wt.len() < 3 || wl.len() < 3 {
+            format!(
+                "inconclusive: {} and {} within-code pairs are too few to measure the scatter (three runs per code at least)",
+                wt.len(),
+                wl.len()
+            )
         } else if cross_mean <= within_max && (mt - ml).abs() <= 0.02 * ml {
             format!(
                 "agree: the mean cross-code KS distance {cross_mean:.3} lies within the within-code scatter (largest {within_max:.3}) and the means within 2 %"
