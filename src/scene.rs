@@ -643,6 +643,13 @@ impl Scene {
         let skin = self.skin.unwrap_or(0.25 * d);
         Self::check_positive("skin (m)", skin)?;
         let o = &self.observers;
+        if let Some(z) = o.exit_floor_z.filter(|z| !z.is_finite()) {
+            return Err(invalid(
+                "observers.exit_floor_z (m)",
+                z,
+                "must be finite (or left out: the floor of the box)",
+            ));
+        }
         Self::check_positive("observers.sample_interval (s)", o.sample_interval)?;
         Self::check_positive("rest_radius_over_d", self.rest_radius_over_d)?;
         let config = SoftConfig {
@@ -760,6 +767,10 @@ mod tests {
             s.build().unwrap().choice.conventions,
             tamis_contact::Conventions::LIGGGHTS
         );
+        let mut nan_floor = small();
+        nan_floor.observers.exit_floor_z = Some(f64::NAN);
+        let e = nan_floor.build().unwrap_err().to_string();
+        assert!(e.contains("exit_floor_z") && e.contains("finite"), "{e}");
         let bad = t.replace("lever_arm = \"contact_point\"", "lever_arm = \"centre\"");
         let e = Scene::from_toml(&bad).unwrap_err().to_string();
         assert!(e.contains("radius") && e.contains("contact_point"), "{e}");
