@@ -664,6 +664,7 @@ impl Scene {
             threads: self.threads,
             rest_check_interval: 1e-3,
             rest_radius: self.rest_radius_over_d * bed_d,
+            gravity: tamis_core::GRAVITY,
         };
         let choice = RunChoice {
             laws: LawChoice {

@@ -83,7 +83,9 @@ pub use fine_mesh::{FineBins, FineMesh};
 pub use grid::Grid;
 pub use linked_cells::{CellChains, LinkedBins, LinkedCells};
 pub use registry::{Method, SearchVisitor};
-pub use search::{NeighbourSearch, PairLists, Refresh, SearchConfig, SearchCore, SearchStats};
+pub use search::{
+    NeighbourSearch, PairLists, RebuildPolicy, Refresh, SearchConfig, SearchCore, SearchStats,
+};
 pub use sorted_bins::{HashedBins, SortedBins};
 pub use two_mesh::{TwoMesh, TwoMeshBins};
 pub use verlet::{CellVerlet, Verlet, VerletList, VerletRule};

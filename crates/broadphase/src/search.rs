@@ -116,6 +116,22 @@ pub enum Refresh {
     Kept,
 }
 
+/// When a caller that keeps its own contact lists (the soft engine) must ask a search for new
+/// candidates: the search's own rule, so that every method behaves as documented in any engine.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum RebuildPolicy {
+    /// The candidates hold only at the positions of the last call (exact methods): call
+    /// [`NeighbourSearch::update`] at every step.
+    EveryStep,
+    /// The candidates stay valid until some mobile has moved more than `threshold` (m) since
+    /// the last [`NeighbourSearch::rebuild`] (Verlet lists, [`crate::VerletRule`]); then
+    /// rebuild.
+    Displacement {
+        /// Largest displacement since the last rebuild for which the lists are still valid, m.
+        threshold: f64,
+    },
+}
+
 /// A neighbour search over mobile spheres and a fixed bed in a (partly) periodic domain.
 ///
 /// Implementations own the fixed bed (indexed once, at construction) and reusable pair buffers;
@@ -152,6 +168,11 @@ pub trait NeighbourSearch: std::fmt::Debug + Send {
 
     /// The candidate pairs of the last `rebuild`/`update`.
     fn pairs(&self) -> PairLists<'_>;
+
+    /// When the candidates must be re-found. The default, for exact methods: at every step.
+    fn rebuild_policy(&self) -> RebuildPolicy {
+        RebuildPolicy::EveryStep
+    }
 
     /// Work counters.
     fn stats(&self) -> SearchStats;

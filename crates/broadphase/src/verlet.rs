@@ -26,8 +26,8 @@
 use tamis_core::{DVec3, Domain};
 
 use crate::{
-    Binning, BroadphaseError, BruteForce, BuildSearch, Exact, NeighbourSearch, PairLists, Refresh,
-    SearchConfig, SearchStats, SortedBins,
+    Binning, BroadphaseError, BruteForce, BuildSearch, Exact, NeighbourSearch, PairLists,
+    RebuildPolicy, Refresh, SearchConfig, SearchStats, SortedBins,
 };
 
 /// When a Verlet list is rebuilt (see docs/thesis.md, "Verlet rebuild rule").
@@ -181,6 +181,12 @@ impl<S: NeighbourSearch> NeighbourSearch for VerletList<S> {
 
     fn pairs(&self) -> PairLists<'_> {
         self.inner.pairs()
+    }
+
+    fn rebuild_policy(&self) -> RebuildPolicy {
+        RebuildPolicy::Displacement {
+            threshold: self.threshold(),
+        }
     }
 
     fn stats(&self) -> SearchStats {

@@ -9,6 +9,9 @@
 //!   struct-of-arrays storage, the angular velocity present only when a scene enables rotation;
 //! - [`System`]: domain + materials + bed + particles + clock, with a serde/bincode round trip;
 //! - [`observe`]: the records engines emit (exits, first passages, trapped particles, moments);
+//! - [`observer`]: the [`Observer`] seam both engines report through, and the standard
+//!   [`Recorder`];
+//! - [`morton`]: Morton (Z-order) particle ordering for memory locality;
 //! - [`CoreError`]: validation errors that name the parameter, its value and the bound.
 //!
 //! Units are SI throughout: metres, seconds, kilograms, newtons, pascals.
@@ -17,7 +20,9 @@
 pub mod domain;
 pub mod error;
 pub mod material;
+pub mod morton;
 pub mod observe;
+pub mod observer;
 pub mod particles;
 pub mod system;
 
@@ -28,6 +33,7 @@ pub use material::{Material, MaterialId, MaterialTable, PairClass, PairProps};
 pub use observe::{
     ExitRecord, MomentSample, Observations, ObserverConfig, PassageRecord, StopRule, TrappedRecord,
 };
+pub use observer::{EventClass, EventNote, Observer, Receptacle, Recorder, SampleClock, View};
 pub use particles::{Bed, Particles};
 pub use system::{System, decode, encode};
 

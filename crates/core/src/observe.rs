@@ -135,19 +135,11 @@ impl Observations {
     /// `n × n` cells (the thesis's receptacle: 20 × 20 cells of 10 mm). Row-major `[iy][ix]`;
     /// the second value counts exits that fell outside the grid.
     pub fn receptacle_grid(&self, cx: f64, cy: f64, cell: f64, n: usize) -> (Vec<Vec<u32>>, usize) {
-        let mut grid = vec![vec![0u32; n]; n];
-        let mut outside = 0;
-        let half = cell * n as f64 / 2.0;
+        let mut r = crate::observer::Receptacle::new([cx, cy], cell, n);
         for e in &self.exits {
-            let fx = ((e.x - cx + half) / cell).floor();
-            let fy = ((e.y - cy + half) / cell).floor();
-            if fx >= 0.0 && fy >= 0.0 && (fx as usize) < n && (fy as usize) < n {
-                grid[fy as usize][fx as usize] += 1;
-            } else {
-                outside += 1;
-            }
+            r.count(e.x, e.y);
         }
-        (grid, outside)
+        (r.grid(), r.outside())
     }
 
     /// Proves every particle is accounted for: `exited + trapped + still_inside == released`,

@@ -1,7 +1,7 @@
 //! Run settings of the engine (what the facade's `Scene` resolves into).
 
 use serde::{Deserialize, Serialize};
-use tamis_core::{ObserverConfig, StopRule};
+use tamis_core::{DVec3, ObserverConfig, StopRule};
 
 use crate::SoftError;
 
@@ -28,11 +28,15 @@ pub struct SoftConfig {
     /// so the rule asks for confinement, not for zero speed. The scene sets D/2 (about one pore;
     /// such a grain in the thesis's bed sweeps up to about D/4).
     pub rest_radius: f64,
+    /// Gravitational acceleration, m/s² (the thesis's runs: 9.81 m/s² along −z,
+    /// [`tamis_core::GRAVITY`]).
+    pub gravity: DVec3,
 }
 
 impl SoftConfig {
     /// Settings with time step `dt` (s) and skin `skin` (m), default observers and stop rule,
-    /// one thread, rest checks every 1 ms, confinement radius 8 mm (D/2 of the thesis's bed).
+    /// one thread, rest checks every 1 ms, confinement radius 8 mm (D/2 of the thesis's bed),
+    /// standard gravity along −z.
     pub fn new(dt: f64, skin: f64) -> Self {
         Self {
             dt,
@@ -42,6 +46,7 @@ impl SoftConfig {
             threads: 1,
             rest_check_interval: 1e-3,
             rest_radius: 8e-3,
+            gravity: tamis_core::GRAVITY,
         }
     }
 
@@ -63,6 +68,13 @@ impl SoftConfig {
                     bound: "must be finite and > 0".into(),
                 });
             }
+        }
+        if let Some(v) = self.gravity.to_array().into_iter().find(|v| !v.is_finite()) {
+            return Err(SoftError::Config {
+                what: "gravity (m/s^2)",
+                value: v,
+                bound: "every component must be finite".into(),
+            });
         }
         if self.threads == 0 {
             return Err(SoftError::Config {

@@ -353,7 +353,7 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
         };
         let mut integ = integ;
         for _ in 0..n {
-            integ.push(tamis_core::GRAVITY, DVec3::ZERO);
+            integ.push(cfg.gravity, DVec3::ZERO);
         }
         let passage = cfg.observers.passage_z;
         let passed = pos
@@ -369,7 +369,7 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
             search,
             search_exact: method.is_exact(),
             method,
-            gravity: tamis_core::GRAVITY,
+            gravity: cfg.gravity,
             id,
             acc: vec![DVec3::ZERO; n],
             alpha: if I::ROTATION {
