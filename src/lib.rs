@@ -17,6 +17,7 @@ pub use tamis_packing as packing;
 pub use tamis_soft as soft;
 
 pub mod io;
+pub mod observers;
 pub mod peers;
 pub mod percolation;
 pub mod scene;

@@ -65,7 +65,7 @@ impl SoftConfig {
                 return Err(SoftError::Config {
                     what,
                     value: v,
-                    bound: "must be finite and > 0".into(),
+                    bound: "must be finite and > 0",
                 });
             }
         }
@@ -73,21 +73,21 @@ impl SoftConfig {
             return Err(SoftError::Config {
                 what: "gravity (m/s^2)",
                 value: v,
-                bound: "every component must be finite".into(),
+                bound: "every component must be finite",
             });
         }
         if self.threads == 0 {
             return Err(SoftError::Config {
                 what: "threads",
                 value: 0.0,
-                bound: "must be >= 1".into(),
+                bound: "must be >= 1",
             });
         }
         if self.observers.sample_interval.is_nan() || self.observers.sample_interval <= 0.0 {
             return Err(SoftError::Config {
                 what: "observers.sample_interval (s)",
                 value: self.observers.sample_interval,
-                bound: "must be > 0 (infinity disables sampling)".into(),
+                bound: "must be > 0 (infinity disables sampling)",
             });
         }
         self.stop.validate()?;

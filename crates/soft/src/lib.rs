@@ -21,14 +21,18 @@
 
 pub mod checkpoint;
 pub mod config;
+pub mod energy;
 pub mod engine;
 pub mod error;
+pub mod outcome;
 pub mod registry;
 
 pub use config::SoftConfig;
-pub use engine::{ClassLaws, Energy, Engine, RunStats, SoftOutcome, StopReason};
+pub use energy::Energy;
+pub use engine::{ClassLaws, Engine};
 pub use error::SoftError;
+pub use outcome::{RunStats, SoftOutcome, StopReason};
 pub use registry::{
-    EngineVisitor, LawChoice, NormalChoice, PairParams, RunChoice, TangentialChoice, run,
-    with_engine,
+    EngineVisitor, LawChoice, NormalChoice, PairParams, RunChoice, TangentialChoice, check_choice,
+    run, with_engine,
 };

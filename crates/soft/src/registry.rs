@@ -101,24 +101,17 @@ pub trait EngineVisitor {
     ) -> Result<Self::Output, SoftError>;
 }
 
-/// The per-pair history type of a law pair.
-pub type ContactHistoryOf<N, T> = tamis_contact::ContactHistory<N, T>;
-
-fn contact_err(e: impl std::fmt::Display) -> SoftError {
-    SoftError::Contact(e.to_string())
-}
-
 fn lsd<const NA: bool>(p: &PairParams) -> Result<LinearSpringDashpot<NA>, SoftError> {
     LinearSpringDashpot::<NA>::from_restitution(p.e_n, p.k_n, p.m_ij, derive::Targeting::Exact)
-        .map_err(contact_err)
+        .map_err(SoftError::from)
 }
 
 fn cundall(p: &PairParams) -> Result<CundallStrack, SoftError> {
     let k_t = match p.k_t {
         Some(k) => k,
-        None => derive::tangential_stiffness(p.k_n, p.e_n, p.e_n).map_err(contact_err)?,
+        None => derive::tangential_stiffness(p.k_n, p.e_n, p.e_n)?,
     };
-    CundallStrack::new(k_t, p.mu).map_err(contact_err)
+    CundallStrack::new(k_t, p.mu).map_err(SoftError::from)
 }
 
 /// Builds the engine for `choice` and hands it to `visitor` (the single dispatch point).
@@ -266,23 +259,10 @@ fn pick<N: NormalLaw, T: TangentialLaw, R: RotationSet, V: EngineVisitor>(
     cfg: SoftConfig,
     visitor: V,
 ) -> Result<V::Output, SoftError> {
-    let method = Method::from_key(&choice.search).ok_or_else(|| {
-        SoftError::Unsupported(format!(
-            "neighbour search {:?}; known: {}",
-            choice.search,
-            Method::ALL
-                .iter()
-                .map(|m| m.key())
-                .collect::<Vec<_>>()
-                .join(", ")
-        ))
-    })?;
+    let method = search_method(&choice.search)?;
     let rotation = choice.rotation.unwrap_or(T::NEEDS_ROTATION);
     if rotation && !T::NEEDS_ROTATION {
-        return Err(SoftError::Unsupported(
-            "rotation without friction (no torque would ever act): leave rotation unset or false"
-                .into(),
-        ));
+        return Err(SoftError::RotationWithoutFriction);
     }
     R::dispatch(
         choice.particle_contacts,
@@ -296,6 +276,47 @@ fn pick<N: NormalLaw, T: TangentialLaw, R: RotationSet, V: EngineVisitor>(
             visitor,
         },
     )
+}
+
+fn search_method(key: &str) -> Result<Method, SoftError> {
+    Method::from_key(key).ok_or_else(|| SoftError::UnknownSearch {
+        key: key.to_string(),
+        known: Method::ALL
+            .iter()
+            .map(|m| m.key())
+            .collect::<Vec<_>>()
+            .join(", "),
+    })
+}
+
+fn scheme_not_in_registry(scheme: Scheme) -> SoftError {
+    SoftError::SchemeNotInRegistry {
+        scheme: scheme.name(),
+        known: SCHEMES.map(|s| s.name()).join(", "),
+    }
+}
+
+/// Checks, without building anything, that `choice` is a combination the registry holds: a
+/// known neighbour-search key, an integrator of [`SCHEMES`], rotation only with a tangential
+/// law that exerts torques. [`with_engine`] makes the same checks; a scene builder calls this
+/// to reject a choice before any work starts.
+///
+/// # Errors
+/// [`SoftError::UnknownSearch`], [`SoftError::SchemeNotInRegistry`] or
+/// [`SoftError::RotationWithoutFriction`].
+pub fn check_choice(choice: &RunChoice) -> Result<(), SoftError> {
+    search_method(&choice.search)?;
+    if !SCHEMES.contains(&choice.scheme) {
+        return Err(scheme_not_in_registry(choice.scheme));
+    }
+    let torques = match choice.laws.tangential {
+        TangentialChoice::Frictionless => false,
+        TangentialChoice::CundallStrack => true,
+    };
+    if choice.rotation == Some(true) && !torques {
+        return Err(SoftError::RotationWithoutFriction);
+    }
+    Ok(())
 }
 
 /// The integrators the engine is instantiated for: a subset of `tamis_integrate::Scheme`
@@ -317,11 +338,7 @@ fn scheme<const ROT: bool, V: SchemeVisitor<Output = Result<O, SoftError>>, O>(
         Scheme::VelocityVerletHalf => v.visit(VelocityVerlet::<HalfStep, ROT>::new()),
         Scheme::VelocityVerletFull => v.visit(VelocityVerlet::<FullStep, ROT>::new()),
         Scheme::Gear4 => v.visit(Gear::<4, ROT>::new()),
-        other => Err(SoftError::Unsupported(format!(
-            "integrator {} is not in the soft engine's registry (use one of {})",
-            other.name(),
-            SCHEMES.map(|s| s.name()).join(", ")
-        ))),
+        other => Err(scheme_not_in_registry(other)),
     }
 }
 

@@ -1,0 +1,96 @@
+//! The engine's state, grouped into a few serialisable parts (the checkpoint holds these parts,
+//! not a mirror of the engine's fields).
+
+use serde::{Deserialize, Serialize};
+use tamis_core::morton::permuted;
+use tamis_core::{DVec3, Recorder};
+
+/// The mobile particles, struct of arrays in the engine's (Morton) order, with the
+/// accelerations of the last force pass. `omega` and `alpha` are empty without rotation.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub(crate) struct Columns {
+    pub(crate) id: Vec<u32>,
+    pub(crate) pos: Vec<DVec3>,
+    pub(crate) vel: Vec<DVec3>,
+    pub(crate) omega: Vec<DVec3>,
+    pub(crate) radius: Vec<f64>,
+    pub(crate) mass: Vec<f64>,
+    pub(crate) material: Vec<u16>,
+    pub(crate) acc: Vec<DVec3>,
+    pub(crate) alpha: Vec<DVec3>,
+}
+
+impl Columns {
+    pub(crate) fn len(&self) -> usize {
+        self.pos.len()
+    }
+
+    pub(crate) fn swap_remove(&mut self, i: usize, rotation: bool) {
+        self.id.swap_remove(i);
+        self.pos.swap_remove(i);
+        self.vel.swap_remove(i);
+        if rotation {
+            self.omega.swap_remove(i);
+            self.alpha.swap_remove(i);
+        }
+        self.radius.swap_remove(i);
+        self.mass.swap_remove(i);
+        self.material.swap_remove(i);
+        self.acc.swap_remove(i);
+    }
+
+    pub(crate) fn permute(&mut self, order: &[usize], rotation: bool) {
+        self.id = permuted(&self.id, order);
+        self.pos = permuted(&self.pos, order);
+        self.vel = permuted(&self.vel, order);
+        if rotation {
+            self.omega = permuted(&self.omega, order);
+            self.alpha = permuted(&self.alpha, order);
+        }
+        self.radius = permuted(&self.radius, order);
+        self.mass = permuted(&self.mass, order);
+        self.material = permuted(&self.material, order);
+        self.acc = permuted(&self.acc, order);
+    }
+}
+
+/// What the engine watches for its own records: first passages, the trapping rule's anchors,
+/// and the standard [`Recorder`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub(crate) struct Watch {
+    /// Per particle: already below the first-passage plane.
+    pub(crate) passed: Vec<bool>,
+    /// Per particle: since when it has stayed within `rest_radius` of its anchor, s (NaN
+    /// before the first rest check).
+    pub(crate) rest_since: Vec<f64>,
+    /// Per particle: the trapping rule's anchor.
+    pub(crate) rest_ref: Vec<DVec3>,
+    /// Time of the next rest check, s.
+    pub(crate) next_rest: f64,
+    /// Whether every particle met the trapping rule at the last rest check.
+    pub(crate) all_at_rest: bool,
+    /// Exits, passages, trapped particles and moment samples.
+    pub(crate) recorder: Recorder,
+}
+
+impl Watch {
+    pub(crate) fn swap_remove(&mut self, i: usize) {
+        self.passed.swap_remove(i);
+        self.rest_since.swap_remove(i);
+        self.rest_ref.swap_remove(i);
+    }
+
+    pub(crate) fn permute(&mut self, order: &[usize]) {
+        self.passed = permuted(&self.passed, order);
+        self.rest_since = permuted(&self.rest_since, order);
+        self.rest_ref = permuted(&self.rest_ref, order);
+    }
+}
+
+/// Simulated time as `t0 + step · dt`: a product, not a running sum, so that time carries no
+/// accumulated round-off.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub(crate) struct Clock {
+    pub(crate) t0: f64,
+    pub(crate) step: u64,
+}
