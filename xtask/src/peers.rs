@@ -1,8 +1,11 @@
 //! `cargo xtask peers [--codes liggghts,lammps-bin,lammps-multi] [--cfgs blob,perc]
-//! [--ns 5000,20000] [--steps 20000] [--reps 1] [--threads 1,2] [--no-peers] [--out FILE]`:
+//! [--ns 5000,20000] [--steps 20000] [--reps 1] [--threads 1,2] [--no-peers] [--out FILE]
+//! [--baseline BIN]`:
 //! side-by-side timing and memory of tamis, LIGGGHTS and LAMMPS on the peers' scenes
-//! (`shared/peers/`: same data files, same contact parameters, same time step), in this
-//! session. Writes `docs/peers.md` (or `--out`) and prints what it wrote.
+//! (`shared/peers/`: same data files, same contact parameters, same time step), one run after
+//! another. Writes `docs/peers.md` (or `--out`) and prints what it wrote. `--baseline BIN` also
+//! times another build's xtask binary (e.g. the commit before a refactor) in the same sweep, and
+//! the time table gets the ratio baseline / tamis per thread count.
 //!
 //! Every run is its own process, and runs are strictly one after another (never two timed
 //! processes at once), each wrapped in `/usr/bin/time -v` for its peak RSS:
@@ -112,6 +115,9 @@ enum Runner {
     Peer(Peer),
     /// tamis with this many force-loop threads.
     Tamis(usize),
+    /// Another build of tamis (`--baseline BIN`, its xtask binary) with this many threads,
+    /// timed in the same sweep so that the two builds compare under the same load.
+    Baseline(usize),
 }
 
 impl Runner {
@@ -119,6 +125,7 @@ impl Runner {
         match self {
             Runner::Peer(p) => p.label().to_string(),
             Runner::Tamis(t) => format!("tamis {t}T"),
+            Runner::Baseline(t) => format!("baseline {t}T"),
         }
     }
 }
@@ -131,6 +138,7 @@ struct Opts {
     threads: Vec<usize>,
     codes: Vec<Peer>,
     out: Option<PathBuf>,
+    baseline: Option<PathBuf>,
 }
 
 fn list<T: std::str::FromStr>(flag: &str, v: &str) -> Result<Vec<T>, String> {
@@ -152,6 +160,7 @@ fn parse(args: &[String]) -> Result<Opts, String> {
         threads: vec![1, 2],
         codes: Peer::ALL.to_vec(),
         out: None,
+        baseline: None,
     };
     let mut i = 0;
     while i < args.len() {
@@ -187,6 +196,7 @@ fn parse(args: &[String]) -> Result<Opts, String> {
                 }
             }
             "--out" => o.out = Some(PathBuf::from(v)),
+            "--baseline" => o.baseline = Some(PathBuf::from(v)),
             other => return Err(format!("unknown flag {other:?}")),
         }
         i += 2;
@@ -419,6 +429,7 @@ fn measure(
     n: usize,
     steps: u64,
     work: &Path,
+    baseline: Option<&Path>,
     versions: &mut Vec<String>,
 ) -> Result<Sample, String> {
     let per = n as f64 * steps as f64;
@@ -457,8 +468,12 @@ fn measure(
                 tamis: None,
             })
         }
-        Runner::Tamis(th) => {
-            let exe = std::env::current_exe().map_err(|e| format!("current_exe: {e}"))?;
+        Runner::Tamis(th) | Runner::Baseline(th) => {
+            let exe = match (r, baseline) {
+                (Runner::Baseline(_), Some(b)) => b.to_path_buf(),
+                _ => std::env::current_exe().map_err(|e| format!("current_exe: {e}"))?,
+            };
+            let who = r.label();
             let args: Vec<String> = [
                 "peers-child".to_string(),
                 "--data".into(),
@@ -478,7 +493,7 @@ fn measure(
                 .filter(|_| proc.ok)
                 .ok_or_else(|| {
                     format!(
-                        "tamis {th}T failed: {}",
+                        "{who} failed: {}",
                         proc.stderr.lines().take(5).collect::<Vec<_>>().join(" / ")
                     )
                 })?;
@@ -486,7 +501,7 @@ fn measure(
                 serde_json::from_str(line).map_err(|e| format!("tamis child output: {e}"))?;
             if c.n != n {
                 return Err(format!(
-                    "tamis {th}T: data file has {} mobile particles, expected {n}",
+                    "{who}: data file has {} mobile particles, expected {n}",
                     c.n
                 ));
             }
@@ -552,6 +567,12 @@ pub fn run(args: &[String]) -> Result<(), String> {
     }
     let n_peers = runners.len();
     runners.extend(o.threads.iter().map(|&t| Runner::Tamis(t)));
+    if let Some(b) = &o.baseline {
+        if !b.is_file() {
+            return Err(format!("--baseline {}: no such file", b.display()));
+        }
+        runners.extend(o.threads.iter().map(|&t| Runner::Baseline(t)));
+    }
     let mut rows = Vec::new();
     for cfg in &o.cfgs {
         for &n in &o.ns {
@@ -573,7 +594,8 @@ pub fn run(args: &[String]) -> Result<(), String> {
         for row in &mut rows {
             let data = dir.join(format!("scenes/scene_{}_{}.data", row.cfg, row.n));
             for (k, &r) in runners.iter().enumerate() {
-                match measure(r, &dir, &data, row.n, o.steps, &work, &mut versions) {
+                let base = o.baseline.as_deref();
+                match measure(r, &dir, &data, row.n, o.steps, &work, base, &mut versions) {
                     Ok(s) => {
                         println!(
                             "rep {rep} {} N={} {}: {:.1} ns/particle-step, RSS {}",
@@ -611,7 +633,8 @@ pub fn run(args: &[String]) -> Result<(), String> {
     // Speed-ups and ratios are against tamis at 1 thread (or the first count asked for).
     let base_k = n_peers + o.threads.iter().position(|&t| t == 1).unwrap_or_default();
     let base_t = o.threads[base_k - n_peers];
-    let tamis_ks: Vec<usize> = (n_peers..runners.len()).collect();
+    let tamis_ks: Vec<usize> = (n_peers..n_peers + o.threads.len()).collect();
+    let baseline_ks: Vec<usize> = (n_peers + o.threads.len()..runners.len()).collect();
 
     let mut md = String::from(
         "# tamis vs LIGGGHTS and LAMMPS, side by side\n\n\
@@ -668,8 +691,11 @@ building excluded). Absolute times drift with the machine and its load: compare 
             o.threads[k - n_peers]
         );
     }
+    for &k in &baseline_ks {
+        let _ = write!(md, " {} / {} |", labels[k], labels[k - o.threads.len()]);
+    }
     md += "\n|---|---|";
-    md += &"---|".repeat(labels.len() + 1 + tamis_ks.len() + others.len());
+    md += &"---|".repeat(labels.len() + 1 + tamis_ks.len() + others.len() + baseline_ks.len());
     md += "\n";
     for row in &rows {
         let ns: Vec<Option<f64>> = row.samples.iter().map(|s| med_ns(s)).collect();
@@ -695,6 +721,10 @@ building excluded). Absolute times drift with the machine and its load: compare 
                 " {} |",
                 fmt_opt(ns[base_k].zip(ns[k]).map(|(a, b)| a / b), 2)
             );
+        }
+        for &k in &baseline_ks {
+            let r = ns[k].zip(ns[k - o.threads.len()]).map(|(b, t)| b / t);
+            let _ = write!(md, " {} |", fmt_opt(r, 3));
         }
         md += "\n";
     }
