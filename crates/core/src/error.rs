@@ -1,5 +1,7 @@
 //! Validation errors of the shared model.
 
+use std::ops::Bound;
+
 use thiserror::Error;
 
 /// An invalid value in the shared model. Every message names the parameter, its value and the
@@ -30,17 +32,50 @@ pub enum CoreError {
         /// Its value.
         value: f64,
     },
-    /// A scalar lies outside its allowed range.
+    /// A scalar that must not be negative is ([`crate::check_non_negative`]).
+    #[error("{what} = {value} must be >= 0")]
+    Negative {
+        /// The parameter.
+        what: &'static str,
+        /// Its value.
+        value: f64,
+    },
+    /// A scalar lies outside its closed interval [`min`, `max`] ([`crate::check_in_range`]).
     #[error("{what} = {value} is outside [{min}, {max}]")]
     OutOfRange {
         /// The parameter.
         what: &'static str,
         /// Its value.
         value: f64,
-        /// Lower bound (inclusive unless stated otherwise in the parameter's docs).
+        /// Lower bound, allowed.
         min: f64,
-        /// Upper bound.
+        /// Upper bound, allowed.
         max: f64,
+    },
+    /// A scalar lies outside an interval with an open or unbounded end
+    /// ([`crate::check_interval`]).
+    #[error("{what} = {value} is outside {}", interval(.lo, .hi))]
+    OutsideInterval {
+        /// The parameter.
+        what: &'static str,
+        /// Its value.
+        value: f64,
+        /// Lower end.
+        lo: Bound<f64>,
+        /// Upper end.
+        hi: Bound<f64>,
+    },
+    /// A count lies outside its closed interval [`min`, `max`] ([`crate::check_count`]).
+    #[error("{what} = {value} {}", count_bound(*.min, *.max))]
+    CountOutOfRange {
+        /// The parameter.
+        what: &'static str,
+        /// Its value.
+        value: usize,
+        /// Smallest allowed count.
+        min: usize,
+        /// Largest allowed count; `usize::MAX` for none.
+        max: usize,
     },
     /// The domain box is empty or inverted along an axis.
     #[error("domain: hi[{axis}] = {hi} must exceed lo[{axis}] = {lo}")]
@@ -95,4 +130,28 @@ pub enum CoreError {
     /// Serialisation or deserialisation failed.
     #[error("state (de)serialisation failed: {0}")]
     Codec(String),
+}
+
+/// `(a, b]`-style text of an interval, `∞` for an unbounded end.
+fn interval(lo: &Bound<f64>, hi: &Bound<f64>) -> String {
+    let lo = match lo {
+        Bound::Included(a) => format!("[{a}"),
+        Bound::Excluded(a) => format!("({a}"),
+        Bound::Unbounded => "(-∞".to_owned(),
+    };
+    let hi = match hi {
+        Bound::Included(b) => format!("{b}]"),
+        Bound::Excluded(b) => format!("{b})"),
+        Bound::Unbounded => "∞)".to_owned(),
+    };
+    format!("{lo}, {hi}")
+}
+
+/// The bound of a count; a lower bound alone when there is no upper one.
+fn count_bound(min: usize, max: usize) -> String {
+    if max == usize::MAX {
+        format!("must be >= {min}")
+    } else {
+        format!("is outside [{min}, {max}]")
+    }
 }

@@ -4,6 +4,8 @@
 //! belong to the material; restitution and friction belong to a *pair* of materials
 //! (Lominé 2007 §3.5.3: e_pg for particle–grain contacts, e_pp for particle–particle ones).
 
+use std::ops::Bound::{Excluded, Included};
+
 use serde::{Deserialize, Serialize};
 
 use crate::CoreError;
@@ -82,15 +84,14 @@ impl Material {
     pub fn validate(&self) -> Result<(), CoreError> {
         crate::check_positive("material density (kg/m^3)", self.density)?;
         crate::check_positive("material Young's modulus (Pa)", self.young_modulus)?;
-        crate::check_finite("material Poisson ratio", self.poisson_ratio)?;
-        if !(self.poisson_ratio > -1.0 && self.poisson_ratio < 0.5) {
-            return Err(CoreError::OutOfRange {
-                what: "material Poisson ratio",
-                value: self.poisson_ratio,
-                min: -1.0,
-                max: 0.5,
-            });
-        }
+        // Open at both ends: an isotropic solid's shear modulus diverges at nu = -1, its bulk
+        // modulus at nu = 0.5.
+        crate::check_interval(
+            "material Poisson ratio",
+            self.poisson_ratio,
+            Excluded(-1.0),
+            Excluded(0.5),
+        )?;
         Ok(())
     }
 
@@ -126,36 +127,19 @@ impl PairProps {
     /// # Errors
     /// [`CoreError`] naming the first bad value.
     pub fn validate(&self) -> Result<(), CoreError> {
-        crate::check_finite("pair restitution e_n", self.restitution)?;
-        if !(self.restitution > 0.0 && self.restitution <= 1.0) {
-            return Err(CoreError::OutOfRange {
-                what: "pair restitution e_n (must be in (0, 1])",
-                value: self.restitution,
-                min: 0.0,
-                max: 1.0,
-            });
-        }
-        crate::check_finite(
+        crate::check_interval(
+            "pair restitution e_n",
+            self.restitution,
+            Excluded(0.0),
+            Included(1.0),
+        )?;
+        crate::check_in_range(
             "pair tangential restitution e_t",
             self.tangential_restitution,
+            -1.0,
+            1.0,
         )?;
-        if !(-1.0..=1.0).contains(&self.tangential_restitution) {
-            return Err(CoreError::OutOfRange {
-                what: "pair tangential restitution e_t",
-                value: self.tangential_restitution,
-                min: -1.0,
-                max: 1.0,
-            });
-        }
-        crate::check_finite("pair friction mu", self.friction)?;
-        if self.friction < 0.0 {
-            return Err(CoreError::OutOfRange {
-                what: "pair friction mu",
-                value: self.friction,
-                min: 0.0,
-                max: f64::INFINITY,
-            });
-        }
+        crate::check_non_negative("pair friction mu", self.friction)?;
         Ok(())
     }
 }
@@ -175,14 +159,12 @@ impl MaterialTable {
     /// [`CoreError`] if a material or the pair properties are invalid, or the table is empty or
     /// has more than `u16::MAX` materials.
     pub fn new(materials: Vec<Material>, default_pair: PairProps) -> Result<Self, CoreError> {
-        if materials.is_empty() || materials.len() > MaterialId::MAX as usize {
-            return Err(CoreError::OutOfRange {
-                what: "number of materials",
-                value: materials.len() as f64,
-                min: 1.0,
-                max: MaterialId::MAX as f64,
-            });
-        }
+        crate::check_count(
+            "number of materials",
+            materials.len(),
+            1,
+            MaterialId::MAX as usize,
+        )?;
         for m in &materials {
             m.validate()?;
         }
@@ -280,7 +262,18 @@ mod tests {
     fn material_validation_names_the_value() {
         let e = Material::new("x", -1.0, 1e9, 0.3).unwrap_err();
         assert!(e.to_string().contains("density"), "{e}");
-        assert!(Material::new("x", 1.0, 1e9, 0.6).is_err());
+        let e = Material::new("x", 1.0, 1e9, 0.5).unwrap_err().to_string();
+        assert_eq!(e, "material Poisson ratio = 0.5 is outside (-1, 0.5)");
+        let e = PairProps::smooth(0.0).validate().unwrap_err().to_string();
+        assert_eq!(e, "pair restitution e_n = 0 is outside (0, 1]");
+        let e = MaterialTable::new(vec![], PairProps::smooth(0.9)).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            format!(
+                "number of materials = 0 is outside [1, {}]",
+                MaterialId::MAX
+            )
+        );
         let steel = Material::steel();
         let m = steel.sphere_mass(0.5e-3);
         assert!((m - 4.084e-6).abs() < 1e-8, "{m}");
