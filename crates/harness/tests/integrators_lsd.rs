@@ -3,6 +3,7 @@
 //! impact speeds from 1e-6 to 10 m/s.
 
 use tamis_contact::{Hertz, Lsd, derive};
+use tamis_core::CoreError;
 use tamis_harness::{Body, Geometry, HarnessError, Impact, Law};
 use tamis_integrate::{EngineDefault, HalfStep, IntegrateError, Integrator, VelocityVerlet};
 
@@ -81,7 +82,10 @@ fn time_step_above_t_c_over_10_is_rejected_naming_both_values() {
     let err = Impact::normal(Geometry::SpherePlane, b, b, 1.0, t_c / 9.0)
         .run(EngineDefault::<false>::default(), Law::normal(law))
         .unwrap_err();
-    let HarnessError::TimeStep(IntegrateError::TimeStepTooLarge { dt, limit, .. }) = &err else {
+    let HarnessError::TimeStep(IntegrateError::Core(CoreError::TimeStepTooLarge {
+        dt, limit, ..
+    })) = &err
+    else {
         panic!("wrong error {err:?}");
     };
     let msg = err.to_string();

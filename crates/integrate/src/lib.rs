@@ -88,26 +88,6 @@ pub type EngineDefault<const ROT: bool> = Gear<4, ROT>;
 /// Errors of this crate.
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum IntegrateError {
-    /// The time step is too large for the contact duration.
-    #[error(
-        "dt = {dt:e} s exceeds t_c/10 = {limit:e} s (t_c = {t_c:e} s): use dt <= t_c/10, the thesis uses t_c/100"
-    )]
-    TimeStepTooLarge {
-        /// The time step, s.
-        dt: f64,
-        /// The contact duration, s.
-        t_c: f64,
-        /// `t_c / 10`, s.
-        limit: f64,
-    },
-    /// A time or duration is not finite and strictly positive.
-    #[error("{what} = {value:e} s must be finite and > 0")]
-    NotPositive {
-        /// The parameter.
-        what: &'static str,
-        /// Its value, s.
-        value: f64,
-    },
     /// A saved state ([`Integrator::load`]) is inconsistent with the scheme.
     #[error("{scheme} integrator state cannot be loaded: {detail}")]
     BadState {
@@ -116,33 +96,25 @@ pub enum IntegrateError {
         /// What is wrong.
         detail: String,
     },
-    /// Any other validation error of the shared model.
+    /// A parameter check of the shared model failed: a time step too large for the contact
+    /// ([`CoreError::TimeStepTooLarge`]) or not a positive number.
     #[error(transparent)]
-    Core(CoreError),
+    Core(#[from] CoreError),
 }
 
 /// Checks that a time step resolves the shortest contact: `0 < dt <= t_c / 10`.
 ///
-/// The thesis uses dt = t_c/100 (§3.5.3); beyond t_c/10 a contact is resolved by fewer than ten
+/// The thesis uses dt = t_c/100 (Lominé 2007 §3.5.3); beyond t_c/10 a contact is resolved by fewer than ten
 /// steps and no scheme here keeps e_n within a few per cent (see `docs/accuracy/contact.md`).
-/// The check itself is [`tamis_core::check_time_step`]; this maps its errors to this crate's.
+/// The check itself is [`tamis_core::check_time_step`]; this keeps the crate's own entry point.
 ///
 /// # Errors
-/// [`IntegrateError::TimeStepTooLarge`] naming both `dt` and `t_c/10`, or
-/// [`IntegrateError::NotPositive`] for a non-finite or non-positive input.
+/// [`IntegrateError::Core`] holding [`CoreError::TimeStepTooLarge`] naming `dt`, `t_c/10` and
+/// `t_c`, or [`CoreError::NotFinite`] / [`CoreError::NotPositive`] naming `"dt"` or `"t_c"`.
 pub fn check_time_step(dt: f64, t_c: f64) -> Result<(), IntegrateError> {
-    tamis_core::check_time_step(dt, t_c).map_err(|e| match e {
-        CoreError::TimeStepTooLarge { dt, t_c, limit } => {
-            IntegrateError::TimeStepTooLarge { dt, t_c, limit }
-        }
-        CoreError::NotFinite { what, value } | CoreError::NotPositive { what, value } => {
-            IntegrateError::NotPositive { what, value }
-        }
-        other => IntegrateError::Core(other),
-    })
+    Ok(tamis_core::check_time_step(dt, t_c)?)
 }
 
-/// Checks that a rotation column has the length `ROTATION` implies (`n`, or 0 without rotation).
 /// `v` reordered so that `v[k]` becomes the old `v[order[k]]`; an empty column (rotation off)
 /// stays empty.
 pub(crate) fn gather<T: Copy>(v: &mut Vec<T>, order: &[usize]) {
@@ -151,6 +123,7 @@ pub(crate) fn gather<T: Copy>(v: &mut Vec<T>, order: &[usize]) {
     }
 }
 
+/// Checks that a rotation column has the length `ROTATION` implies (`n`, or 0 without rotation).
 pub(crate) fn check_columns<I: Integrator>(
     column: &'static str,
     n: usize,
@@ -365,13 +338,37 @@ mod tests {
         assert!(msg.contains("t_c/10 = 2.9e-6 s"), "{msg}");
         assert!(msg.contains("t_c = 2.9e-5 s"), "{msg}");
         assert!(matches!(
+            e,
+            IntegrateError::Core(CoreError::TimeStepTooLarge { dt: 4e-6, .. })
+        ));
+        assert!(matches!(
             check_time_step(f64::NAN, 1.0),
-            Err(IntegrateError::NotPositive { what: "dt", .. })
+            Err(IntegrateError::Core(CoreError::NotFinite {
+                what: "dt",
+                ..
+            }))
         ));
         assert!(matches!(
             check_time_step(1e-3, 0.0),
-            Err(IntegrateError::NotPositive { what: "t_c", .. })
+            Err(IntegrateError::Core(CoreError::NotPositive {
+                what: "t_c",
+                ..
+            }))
         ));
+    }
+
+    #[test]
+    fn a_bad_time_step_is_the_core_error_by_name_value_and_bound() {
+        let e = check_time_step(-1e-6, 1e-5).unwrap_err();
+        assert_eq!(e.to_string(), "dt = -0.000001 must be > 0");
+        // Transparent: the wrapper shows the core error and forwards its (empty) source.
+        let core = CoreError::NotPositive {
+            what: "dt",
+            value: -1e-6,
+        };
+        assert_eq!(e, IntegrateError::from(core.clone()));
+        assert_eq!(e.to_string(), core.to_string());
+        assert!(std::error::Error::source(&e).is_none());
     }
 
     #[test]
