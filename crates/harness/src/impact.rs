@@ -2,6 +2,8 @@
 //! restitution, contact time, maximum overlap, force–time curve, energy trace, rebound angle and
 //! spin (the quantities of the Chung & Ooi 2011 benchmarks).
 
+use std::ops::Bound::{Excluded, Included};
+
 use glam::DVec3;
 use tamis_integrate::{Integrator, check_time_step};
 
@@ -93,7 +95,8 @@ impl Impact {
     /// # Errors
     /// - [`HarnessError::TimeStep`] when dt > t_c/10 (t_c from the model at this impact speed),
     ///   naming both values;
-    /// - [`HarnessError::Invalid`] for a non-positive speed, a bad body or onset phase;
+    /// - [`HarnessError::Core`] for a non-positive speed or an onset phase outside [0, 1),
+    ///   [`HarnessError::Body`] for a bad body;
     /// - [`HarnessError::RotationRequired`] for a frictional model with a translation-only
     ///   integrator;
     /// - [`HarnessError::NoSeparation`] when the spheres have not separated after `max_steps`.
@@ -102,20 +105,14 @@ impl Impact {
         integ: I,
         model: M,
     ) -> Result<ImpactResult, HarnessError> {
-        if !(self.normal_speed.is_finite() && self.normal_speed > 0.0) {
-            return Err(HarnessError::Invalid {
-                what: "normal impact speed (m/s)".into(),
-                value: self.normal_speed,
-                bound: "finite and > 0",
-            });
-        }
-        if !(0.0..1.0).contains(&self.onset_phase) {
-            return Err(HarnessError::Invalid {
-                what: "onset phase".into(),
-                value: self.onset_phase,
-                bound: "in [0, 1)",
-            });
-        }
+        tamis_core::check_positive("normal impact speed (m/s)", self.normal_speed)?;
+        // Phase 1 is phase 0 one step later: half-open keeps each onset once.
+        tamis_core::check_interval(
+            "onset phase",
+            self.onset_phase,
+            Included(0.0),
+            Excluded(1.0),
+        )?;
         let eff = self.effective();
         let t_c = model.contact_time(&eff, self.normal_speed);
         check_time_step(self.dt, t_c)?;
@@ -441,20 +438,14 @@ impl Impact {
     /// per-collision **spread**.
     ///
     /// # Errors
-    /// As [`Impact::run`], or [`HarnessError::Invalid`] for `n = 0`.
+    /// As [`Impact::run`], or [`HarnessError::Core`] for `n = 0`.
     pub fn run_phases<I: Integrator, M: ContactModel + Clone>(
         &self,
         integ: I,
         model: M,
         n: usize,
     ) -> Result<PhaseStats, HarnessError> {
-        if n == 0 {
-            return Err(HarnessError::Invalid {
-                what: "number of onset phases".into(),
-                value: 0.0,
-                bound: ">= 1",
-            });
-        }
+        tamis_core::check_count("number of onset phases", n, 1, usize::MAX)?;
         let t_c = model.contact_time(&self.effective(), self.normal_speed);
         let mut st = PhaseStats {
             runs: n,

@@ -42,6 +42,7 @@ pub use model::{ContactModel, Law};
 pub use resting::{Resting, RestingResult};
 pub use two_body::{Body, Geometry, StepForce, TwoBody};
 
+use tamis_core::CoreError;
 use thiserror::Error;
 
 /// Errors of a harness run.
@@ -50,15 +51,19 @@ pub enum HarnessError {
     /// The time step does not resolve the contact.
     #[error(transparent)]
     TimeStep(#[from] tamis_integrate::IntegrateError),
-    /// An input is out of range.
-    #[error("{what} = {value} must be {bound}")]
-    Invalid {
-        /// The parameter.
-        what: String,
-        /// Its value.
-        value: f64,
-        /// The bound.
-        bound: &'static str,
+    /// A run parameter (impact speed, onset phase, gravity, number of phases) failed a shared
+    /// check; the message names it, its value and the bound.
+    #[error(transparent)]
+    Core(#[from] CoreError),
+    /// A body of the pair failed a shared check. The message says which body; the check's own
+    /// error is the [`source`](std::error::Error::source).
+    #[error("{which} {source}")]
+    Body {
+        /// `"sphere i"` or `"partner sphere j"`.
+        which: &'static str,
+        /// The failed check (mass, radius or inertia).
+        #[source]
+        source: CoreError,
     },
     /// A frictional model needs an integrator that carries rotation.
     #[error(

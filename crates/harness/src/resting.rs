@@ -47,20 +47,15 @@ impl Resting {
     /// √(2 g δ) of a fall through the static overlap scale, floored at 1e-6 m/s.
     ///
     /// # Errors
-    /// [`HarnessError::TimeStep`] for dt > t_c/10, [`HarnessError::Invalid`] for bad inputs,
+    /// [`HarnessError::TimeStep`] for dt > t_c/10, [`HarnessError::Core`] or
+    /// [`HarnessError::Body`] for bad inputs,
     /// [`HarnessError::RotationRequired`] for a frictional model without rotation.
     pub fn run<I: Integrator, M: ContactModel>(
         &self,
         integ: I,
         model: M,
     ) -> Result<RestingResult, HarnessError> {
-        if !(self.g.is_finite() && self.g > 0.0) {
-            return Err(HarnessError::Invalid {
-                what: "gravity g (m/s^2)".into(),
-                value: self.g,
-                bound: "finite and > 0",
-            });
-        }
+        tamis_core::check_positive("gravity g (m/s^2)", self.g)?;
         let eff = crate::two_body::effective(Geometry::SpherePlane, &self.body, &self.body);
         let t_c = model.contact_time(&eff, (self.g * self.dt).max(1e-6));
         check_time_step(self.dt, t_c)?;

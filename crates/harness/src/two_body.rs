@@ -60,21 +60,13 @@ impl Body {
     /// Checks the values.
     ///
     /// # Errors
-    /// [`HarnessError::Invalid`] naming the first non-positive or non-finite field.
+    /// [`HarnessError::Body`] naming `which` body, with the failed check (the first
+    /// non-positive or non-finite field) as its source.
     pub fn validate(&self, which: &'static str) -> Result<(), HarnessError> {
-        for (what, v) in [
-            ("mass (kg)", self.mass),
-            ("radius (m)", self.radius),
-            ("inertia (kg m^2)", self.inertia),
-        ] {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(HarnessError::Invalid {
-                    what: format!("{which} {what}"),
-                    value: v,
-                    bound: "finite and > 0",
-                });
-            }
-        }
+        let body = |source| HarnessError::Body { which, source };
+        tamis_core::check_positive("mass (kg)", self.mass).map_err(body)?;
+        tamis_core::check_positive("radius (m)", self.radius).map_err(body)?;
+        tamis_core::check_positive("inertia (kg m^2)", self.inertia).map_err(body)?;
         Ok(())
     }
 }
@@ -149,7 +141,7 @@ impl<I: Integrator, M: ContactModel> TwoBody<I, M> {
     ///
     /// # Errors
     /// [`HarnessError::RotationRequired`] when the model has friction and `I` does not
-    /// integrate rotation; [`HarnessError::Invalid`] for bad bodies.
+    /// integrate rotation; [`HarnessError::Body`] for bad bodies.
     #[allow(clippy::too_many_arguments)]
     pub fn new(
         geometry: Geometry,
