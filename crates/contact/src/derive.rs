@@ -14,8 +14,11 @@
 //! β = η/ω₀ = ν_n/(2√(k_n m_ij)).
 
 use std::f64::consts::PI;
+use std::ops::Bound::{Excluded, Included};
 
-use crate::error::{ContactError, positive, restitution};
+use tamis_core::{check_interval, check_positive};
+
+use crate::error::{ContactError, restitution};
 
 /// How a scene turns its target restitution e_n into the damping of an LSD law **with** the
 /// max(0, ·) fix (3.33). For the law as printed (3.27) both are the same, (3.44). See
@@ -52,8 +55,8 @@ pub enum TangentialDamping {
 /// [`ContactError`] for e_n outside (0, 1] or a non-positive stiffness (N/m) or mass (kg).
 pub fn lsd_contact_time(e_n: f64, k_n: f64, m_ij: f64) -> Result<f64, ContactError> {
     let l = restitution("normal restitution e_n", e_n)?.ln();
-    positive("normal stiffness k_n (N/m)", k_n)?;
-    positive("effective mass m_ij (kg)", m_ij)?;
+    check_positive("normal stiffness k_n (N/m)", k_n)?;
+    check_positive("effective mass m_ij (kg)", m_ij)?;
     Ok(((PI * PI + l * l) * m_ij / k_n).sqrt())
 }
 
@@ -65,8 +68,8 @@ pub fn lsd_contact_time(e_n: f64, k_n: f64, m_ij: f64) -> Result<f64, ContactErr
 /// [`ContactError`] for e_n outside (0, 1] or a non-positive stiffness or mass.
 pub fn lsd_damping(e_n: f64, k_n: f64, m_ij: f64) -> Result<f64, ContactError> {
     let l = restitution("normal restitution e_n", e_n)?.ln();
-    positive("normal stiffness k_n (N/m)", k_n)?;
-    positive("effective mass m_ij (kg)", m_ij)?;
+    check_positive("normal stiffness k_n (N/m)", k_n)?;
+    check_positive("effective mass m_ij (kg)", m_ij)?;
     Ok(-2.0 * (k_n * m_ij).sqrt() * l / (l * l + PI * PI).sqrt())
 }
 
@@ -77,8 +80,8 @@ pub fn lsd_damping(e_n: f64, k_n: f64, m_ij: f64) -> Result<f64, ContactError> {
 /// [`ContactError`] for a bad restitution, time or mass.
 pub fn lsd_stiffness_for_contact_time(t_c: f64, e_n: f64, m_ij: f64) -> Result<f64, ContactError> {
     let l = restitution("normal restitution e_n", e_n)?.ln();
-    positive("contact time t_c (s)", t_c)?;
-    positive("effective mass m_ij (kg)", m_ij)?;
+    check_positive("contact time t_c (s)", t_c)?;
+    check_positive("effective mass m_ij (kg)", m_ij)?;
     Ok((PI * PI + l * l) * m_ij / (t_c * t_c))
 }
 
@@ -204,8 +207,8 @@ pub fn no_attraction_damping_ratio(e_n: f64) -> Result<f64, ContactError> {
 /// # Errors
 /// [`ContactError`] for a bad restitution, stiffness or mass.
 pub fn lsd_no_attraction_damping(e_n: f64, k_n: f64, m_ij: f64) -> Result<f64, ContactError> {
-    positive("normal stiffness k_n (N/m)", k_n)?;
-    positive("effective mass m_ij (kg)", m_ij)?;
+    check_positive("normal stiffness k_n (N/m)", k_n)?;
+    check_positive("effective mass m_ij (kg)", m_ij)?;
     Ok(2.0 * no_attraction_damping_ratio(e_n)? * (k_n * m_ij).sqrt())
 }
 
@@ -217,7 +220,7 @@ pub fn lsd_no_attraction_damping(e_n: f64, k_n: f64, m_ij: f64) -> Result<f64, C
 pub fn tangential_stiffness(k_n: f64, e_n: f64, e_t: f64) -> Result<f64, ContactError> {
     let ln = restitution("normal restitution e_n", e_n)?.ln();
     let lt = restitution("tangential restitution e_t (for ln e_t)", e_t)?.ln();
-    positive("normal stiffness k_n (N/m)", k_n)?;
+    check_positive("normal stiffness k_n (N/m)", k_n)?;
     Ok(2.0 / 7.0 * (PI * PI + lt * lt) / (PI * PI + ln * ln) * k_n)
 }
 
@@ -244,7 +247,7 @@ pub fn tangential_damping(
     match how {
         TangentialDamping::Literal => lsd_damping(e_n, k_t, m_ij),
         TangentialDamping::Consistent => {
-            positive("effective mass m_ij (kg)", m_ij)?;
+            check_positive("effective mass m_ij (kg)", m_ij)?;
             lsd_damping(e_t, k_t, 2.0 / 7.0 * m_ij)
         }
     }
@@ -256,16 +259,10 @@ pub fn tangential_damping(
 /// # Errors
 /// [`ContactError`] naming a non-positive modulus or a Poisson ratio out of range.
 pub fn hertz_stiffness(e_i: f64, nu_i: f64, e_j: f64, nu_j: f64) -> Result<f64, ContactError> {
-    positive("Young's modulus E_i (Pa)", e_i)?;
-    positive("Young's modulus E_j (Pa)", e_j)?;
+    check_positive("Young's modulus E_i (Pa)", e_i)?;
+    check_positive("Young's modulus E_j (Pa)", e_j)?;
     for (what, nu) in [("Poisson ratio nu_i", nu_i), ("Poisson ratio nu_j", nu_j)] {
-        if !(nu > -1.0 && nu <= 0.5) {
-            return Err(ContactError::OutOfRange {
-                what,
-                value: nu,
-                range: "(-1, 0.5]",
-            });
-        }
+        check_interval(what, nu, Excluded(-1.0), Included(0.5))?;
     }
     Ok(4.0 / 3.0 / ((1.0 - nu_i * nu_i) / e_i + (1.0 - nu_j * nu_j) / e_j))
 }

@@ -1,45 +1,17 @@
 //! Validation errors of contact-law parameters and the time-step check.
 
+use std::ops::Bound::{Excluded, Included};
+
 use tamis_core::CoreError;
 use thiserror::Error;
 
 /// An invalid contact parameter. Every message names the parameter, its value and the bound.
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum ContactError {
-    /// A parameter is NaN or infinite.
-    #[error("{what} = {value} is not finite: give a finite number")]
-    NotFinite {
-        /// The parameter.
-        what: &'static str,
-        /// Its value.
-        value: f64,
-    },
-    /// A parameter that must be strictly positive is not.
-    #[error("{what} = {value} must be > 0")]
-    NotPositive {
-        /// The parameter.
-        what: &'static str,
-        /// Its value.
-        value: f64,
-    },
-    /// A parameter that must be non-negative is negative.
-    #[error("{what} = {value} must be >= 0")]
-    Negative {
-        /// The parameter.
-        what: &'static str,
-        /// Its value.
-        value: f64,
-    },
-    /// A parameter lies outside its allowed interval (bounds described in `range`).
-    #[error("{what} = {value} is outside {range}")]
-    OutOfRange {
-        /// The parameter.
-        what: &'static str,
-        /// Its value.
-        value: f64,
-        /// The allowed interval, e.g. "(0, 1]".
-        range: &'static str,
-    },
+    /// A parameter failed a shared check (not finite, not positive, negative, outside its
+    /// interval, or a time step above t_c/10); the message names it, its value and the bound.
+    #[error(transparent)]
+    Core(#[from] CoreError),
     /// The Walton–Braun stiffnesses are in the wrong order.
     #[error(
         "Walton-Braun loading stiffness k1 = {k1} N/m must not exceed unloading stiffness k2 = {k2} N/m (e_n = sqrt(k1/k2) <= 1)"
@@ -60,73 +32,24 @@ pub enum ContactError {
         /// Critical damping, N·s/m.
         critical: f64,
     },
-    /// The time step is too large for the contact duration.
-    #[error("dt = {dt:e} s exceeds t_c/10 = {limit:e} s: reduce dt (the thesis uses dt = t_c/100)")]
-    TimeStep {
-        /// Requested step, s.
-        dt: f64,
-        /// t_c/10, s.
-        limit: f64,
-    },
 }
 
-/// Checks that `value` is finite and strictly positive.
-pub(crate) fn positive(what: &'static str, value: f64) -> Result<f64, ContactError> {
-    if !value.is_finite() {
-        Err(ContactError::NotFinite { what, value })
-    } else if value > 0.0 {
-        Ok(value)
-    } else {
-        Err(ContactError::NotPositive { what, value })
-    }
-}
-
-/// Checks that `value` is finite and non-negative.
-pub(crate) fn non_negative(what: &'static str, value: f64) -> Result<f64, ContactError> {
-    if !value.is_finite() {
-        Err(ContactError::NotFinite { what, value })
-    } else if value >= 0.0 {
-        Ok(value)
-    } else {
-        Err(ContactError::Negative { what, value })
-    }
-}
-
-/// Checks that a restitution coefficient lies in (0, 1].
-pub(crate) fn restitution(what: &'static str, value: f64) -> Result<f64, ContactError> {
-    if value.is_finite() && value > 0.0 && value <= 1.0 {
-        Ok(value)
-    } else if !value.is_finite() {
-        Err(ContactError::NotFinite { what, value })
-    } else {
-        Err(ContactError::OutOfRange {
-            what,
-            value,
-            range: "(0, 1]",
-        })
-    }
+/// Checks that a restitution coefficient lies in (0, 1] (Lominé 2007 eq. (3.5)): the laws take
+/// ln e, and e = 0 would need infinite damping.
+pub(crate) fn restitution(what: &'static str, value: f64) -> Result<f64, CoreError> {
+    tamis_core::check_interval(what, value, Excluded(0.0), Included(1.0))
 }
 
 /// The time-step check engines call when a scene is built: `dt` (s) must not exceed t_c/10,
 /// where `t_c` (s) is the shortest contact duration of the scene's pair classes
-/// ([`crate::NormalLaw::contact_time`]). The thesis runs at dt = t_c/100 (§3.5.3). The check
-/// itself is [`tamis_core::check_time_step`]; this maps its errors to [`ContactError`].
+/// ([`crate::NormalLaw::contact_time`]). The thesis runs at dt = t_c/100 (Lominé 2007 §3.5.3). The check
+/// itself is [`tamis_core::check_time_step`]; this keeps the crate's own entry point.
 ///
 /// # Errors
-/// [`ContactError::TimeStep`] naming both values, or [`ContactError::NotFinite`] /
-/// [`ContactError::NotPositive`] when `dt` or `t_c` is not a positive number.
+/// [`ContactError::Core`] holding [`CoreError::TimeStepTooLarge`] naming `dt`, `t_c/10` and
+/// `t_c`, or [`CoreError::NotFinite`] / [`CoreError::NotPositive`] naming `"dt"` or `"t_c"`.
 pub fn check_time_step(dt: f64, t_c: f64) -> Result<(), ContactError> {
-    tamis_core::check_time_step(dt, t_c).map_err(|e| match e {
-        CoreError::TimeStepTooLarge { dt, limit, .. } => ContactError::TimeStep { dt, limit },
-        CoreError::NotFinite { what, value } => ContactError::NotFinite { what, value },
-        CoreError::NotPositive { what, value } => ContactError::NotPositive { what, value },
-        // The check returns no other variant; name the step and its bound all the same.
-        _ => ContactError::OutOfRange {
-            what: "dt",
-            value: dt,
-            range: "(0, t_c/10]",
-        },
-    })
+    Ok(tamis_core::check_time_step(dt, t_c)?)
 }
 
 #[cfg(test)]
@@ -142,14 +65,14 @@ mod tests {
         assert!(check_time_step(2.9e-6, 2.9e-5).is_ok());
         assert_eq!(
             check_time_step(-1.0, 2.9e-5),
-            Err(ContactError::NotPositive {
+            Err(ContactError::Core(CoreError::NotPositive {
                 what: "dt",
                 value: -1.0
-            })
+            }))
         );
         assert!(matches!(
             check_time_step(1e-7, f64::NAN),
-            Err(ContactError::NotFinite { what: "t_c", .. })
+            Err(ContactError::Core(CoreError::NotFinite { what: "t_c", .. }))
         ));
     }
 
@@ -159,5 +82,38 @@ mod tests {
         assert!(restitution("e_n", 0.0).is_err());
         let e = restitution("e_n", 1.2).unwrap_err().to_string();
         assert!(e.contains("1.2") && e.contains("(0, 1]"), "{e}");
+    }
+
+    #[test]
+    fn a_bad_parameter_is_the_core_error_by_name_value_and_bound() {
+        let e = crate::Lsd::new(-1.0, 0.0).unwrap_err();
+        assert_eq!(
+            e,
+            ContactError::Core(CoreError::NotPositive {
+                what: "LSD normal stiffness k_n (N/m)",
+                value: -1.0
+            })
+        );
+        assert_eq!(
+            e.to_string(),
+            "LSD normal stiffness k_n (N/m) = -1 must be > 0"
+        );
+        let e = crate::derive::lsd_contact_time(1.2, 2e5, 1e-6).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "normal restitution e_n = 1.2 is outside (0, 1]"
+        );
+        let e = crate::derive::hertz_stiffness(210e9, -1.0, 210e9, 0.3).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "Poisson ratio nu_i = -1 is outside (-1, 0.5]"
+        );
+        let e = crate::Coulomb::new(-0.5, 1e-3).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "Coulomb friction coefficient mu = -0.5 must be >= 0"
+        );
+        // Transparent: shown as the core error, whose (empty) source is forwarded.
+        assert!(std::error::Error::source(&e).is_none());
     }
 }

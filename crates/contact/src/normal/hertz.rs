@@ -1,7 +1,9 @@
 //! Elastic Hertz normal law, thesis (3.21) (Hertz 1882; Landau & Lifshitz 1967).
 
+use tamis_core::check_positive;
+
 use crate::derive;
-use crate::error::{ContactError, positive};
+use crate::error::ContactError;
 use crate::{Effective, NormalLaw};
 
 /// Hertz normal law F_n = k_n √R_eff δ^{3/2} (3.21), with
@@ -19,7 +21,7 @@ impl Hertz {
     /// # Errors
     /// [`ContactError`] if `k_n` is not positive.
     pub fn new(k_n: f64) -> Result<Self, ContactError> {
-        positive("Hertz stiffness k_n (Pa)", k_n)?;
+        check_positive("Hertz stiffness k_n (Pa)", k_n)?;
         Ok(Self { k_n })
     }
 

@@ -1,8 +1,10 @@
 //! Linear spring–dashpot (LSD) normal law, thesis (3.25)–(3.33): the production law of the
 //! thesis (Cundall & Strack 1979; Walton 1982; Pöschel & Herrmann 1995).
 
+use tamis_core::{check_non_negative, check_positive};
+
 use crate::derive;
-use crate::error::{ContactError, non_negative, positive};
+use crate::error::ContactError;
 use crate::{Effective, NormalLaw};
 
 /// Linear spring–dashpot normal law F_n = k_n δ + ν_n dδ/dt (3.27).
@@ -36,8 +38,8 @@ impl<const NO_ATTRACTION: bool> LinearSpringDashpot<NO_ATTRACTION> {
     /// # Errors
     /// [`ContactError`] naming a non-positive stiffness or a negative damping.
     pub fn new(k_n: f64, nu_n: f64) -> Result<Self, ContactError> {
-        positive("LSD normal stiffness k_n (N/m)", k_n)?;
-        non_negative("LSD normal damping nu_n (N s/m)", nu_n)?;
+        check_positive("LSD normal stiffness k_n (N/m)", k_n)?;
+        check_non_negative("LSD normal damping nu_n (N s/m)", nu_n)?;
         Ok(Self { k_n, nu_n })
     }
 

@@ -1,6 +1,8 @@
 //! Viscoelastic Hertz normal law, thesis (3.22) (Brilliantov, Spahn, Hertzsch & Pöschel 1996).
 
-use crate::error::{ContactError, non_negative, positive};
+use tamis_core::{check_non_negative, check_positive};
+
+use crate::error::ContactError;
 use crate::{Effective, Hertz, NormalLaw};
 
 /// Viscoelastic Hertz law for spheres of one material (3.22):
@@ -24,8 +26,8 @@ impl<const NO_ATTRACTION: bool> ViscoelasticHertz<NO_ATTRACTION> {
     /// # Errors
     /// [`ContactError`] naming the bad value.
     pub fn new(k_n: f64, zeta: f64) -> Result<Self, ContactError> {
-        positive("viscoelastic Hertz stiffness k_n (Pa)", k_n)?;
-        non_negative("viscoelastic Hertz dissipative constant zeta (s)", zeta)?;
+        check_positive("viscoelastic Hertz stiffness k_n (Pa)", k_n)?;
+        check_non_negative("viscoelastic Hertz dissipative constant zeta (s)", zeta)?;
         Ok(Self { k_n, zeta })
     }
 

@@ -1,7 +1,9 @@
 //! Walton–Braun hysteretic (plastic) normal law, thesis (3.34)–(3.35) and Fig. 3.12
 //! (Walton & Braun 1986, J. Rheol. 30:949).
 
-use crate::error::{ContactError, positive};
+use tamis_core::check_positive;
+
+use crate::error::ContactError;
 use crate::{Effective, NormalLaw};
 
 /// Walton–Braun normal law (3.34): F = k₁ δ while loading (dδ/dt ≥ 0), F = k₂ (δ − δ₀) while
@@ -50,8 +52,8 @@ impl WaltonBraun {
     /// # Errors
     /// [`ContactError`] for a non-positive stiffness or k1 > k2.
     pub fn new(k1: f64, k2: f64) -> Result<Self, ContactError> {
-        positive("Walton-Braun loading stiffness k1 (N/m)", k1)?;
-        positive("Walton-Braun unloading stiffness k2 (N/m)", k2)?;
+        check_positive("Walton-Braun loading stiffness k1 (N/m)", k1)?;
+        check_positive("Walton-Braun unloading stiffness k2 (N/m)", k2)?;
         if k1 > k2 {
             return Err(ContactError::StiffnessOrder { k1, k2 });
         }

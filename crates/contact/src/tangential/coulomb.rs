@@ -1,7 +1,8 @@
 //! Coulomb sliding friction, thesis (3.36) (Coulomb 1781).
 
-use crate::error::{ContactError, non_negative, positive};
-use tamis_core::DVec3;
+use tamis_core::{DVec3, check_non_negative, check_positive};
+
+use crate::error::ContactError;
 
 /// Coulomb friction F_t = −μ F_n t (3.36), t = V^t/|V^t| (3.19).
 ///
@@ -24,8 +25,8 @@ impl Coulomb {
     /// # Errors
     /// [`ContactError`] naming the bad value.
     pub fn new(mu: f64, v_reg: f64) -> Result<Self, ContactError> {
-        non_negative("Coulomb friction coefficient mu", mu)?;
-        positive("Coulomb regularisation speed v_reg (m/s)", v_reg)?;
+        check_non_negative("Coulomb friction coefficient mu", mu)?;
+        check_positive("Coulomb regularisation speed v_reg (m/s)", v_reg)?;
         Ok(Self { mu, v_reg })
     }
 

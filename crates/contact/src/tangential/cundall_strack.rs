@@ -2,9 +2,10 @@
 //! (Cundall & Strack 1979, Géotechnique 29:47), and its viscous variant (Silbert et al. 2001,
 //! Phys. Rev. E 64:051302), the thesis's production choice (§3.5.3).
 
-use crate::error::{ContactError, non_negative, positive};
+use tamis_core::{DVec3, check_non_negative, check_positive};
+
+use crate::error::ContactError;
 use crate::{Effective, SpringRotation, TangentialLaw};
-use tamis_core::DVec3;
 
 /// Cundall–Strack law: a tangential spring φ = ∫ V^t dt (3.39), integrated from first touch,
 /// with F_t = −k_t φ − ν_t V^t capped at μ F_n (3.40).
@@ -49,9 +50,9 @@ impl CundallStrack {
     /// # Errors
     /// [`ContactError`] naming the bad value.
     pub fn viscous(k_t: f64, nu_t: f64, mu: f64) -> Result<Self, ContactError> {
-        positive("Cundall-Strack tangential stiffness k_t (N/m)", k_t)?;
-        non_negative("Cundall-Strack tangential damping nu_t (N s/m)", nu_t)?;
-        non_negative("Cundall-Strack friction coefficient mu", mu)?;
+        check_positive("Cundall-Strack tangential stiffness k_t (N/m)", k_t)?;
+        check_non_negative("Cundall-Strack tangential damping nu_t (N s/m)", nu_t)?;
+        check_non_negative("Cundall-Strack friction coefficient mu", mu)?;
         Ok(Self {
             k_t,
             nu_t,

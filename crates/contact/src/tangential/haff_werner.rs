@@ -1,8 +1,9 @@
 //! Haff–Werner viscous friction capped by Coulomb, thesis (3.37)–(3.38)
 //! (Haff & Werner 1986, Powder Technol. 48:239).
 
-use crate::error::{ContactError, non_negative};
-use tamis_core::DVec3;
+use tamis_core::{DVec3, check_non_negative};
+
+use crate::error::ContactError;
 
 /// Haff–Werner law F_t = −min(ν_t |V^t|, μ F_n) t (3.38), the viscous law F_t = −ν_t V^t
 /// (3.37) capped by Coulomb: a regularised Coulomb law (Fig. 3.14b) with no static friction
@@ -21,8 +22,8 @@ impl HaffWerner {
     /// # Errors
     /// [`ContactError`] naming the bad value.
     pub fn new(nu_t: f64, mu: f64) -> Result<Self, ContactError> {
-        non_negative("Haff-Werner tangential viscosity nu_t (N s/m)", nu_t)?;
-        non_negative("Haff-Werner friction coefficient mu", mu)?;
+        check_non_negative("Haff-Werner tangential viscosity nu_t (N s/m)", nu_t)?;
+        check_non_negative("Haff-Werner friction coefficient mu", mu)?;
         Ok(Self { nu_t, mu })
     }
 

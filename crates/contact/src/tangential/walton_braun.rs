@@ -1,9 +1,10 @@
 //! Walton–Braun tangential law of Mindlin–Deresiewicz type, thesis (3.41)–(3.42)
 //! (Walton & Braun 1986, J. Rheol. 30:949; Mindlin & Deresiewicz 1953).
 
-use crate::error::{ContactError, non_negative, positive};
+use tamis_core::{DVec3, check_non_negative, check_positive};
+
+use crate::error::ContactError;
 use crate::{Effective, TangentialLaw};
-use tamis_core::DVec3;
 
 /// Walton–Braun incremental tangential law: F_t(t) = F_t(t − dt) + κ_t Δφ (3.41), with the
 /// stiffness softening towards full sliding (3.42):
@@ -64,9 +65,9 @@ impl WaltonBraunTangential {
     /// # Errors
     /// [`ContactError`] naming the bad value.
     pub fn with_gamma(k_t0: f64, mu: f64, gamma: f64) -> Result<Self, ContactError> {
-        positive("Walton-Braun initial tangential stiffness k_t0 (N/m)", k_t0)?;
-        non_negative("Walton-Braun friction coefficient mu", mu)?;
-        positive("Walton-Braun exponent gamma", gamma)?;
+        check_positive("Walton-Braun initial tangential stiffness k_t0 (N/m)", k_t0)?;
+        check_non_negative("Walton-Braun friction coefficient mu", mu)?;
+        check_positive("Walton-Braun exponent gamma", gamma)?;
         Ok(Self { k_t0, mu, gamma })
     }
 
