@@ -68,18 +68,7 @@ impl BedIndex {
         reach: f64,
     ) -> Result<Self, BroadphaseError> {
         check_spheres("bed sphere", bed_pos, bed_radius, f64::INFINITY)?;
-        if !reach.is_finite() {
-            return Err(BroadphaseError::NotFinite {
-                what: "bed index reach (m)",
-                value: reach,
-            });
-        }
-        if reach <= 0.0 {
-            return Err(BroadphaseError::NotPositive {
-                what: "bed index reach (m)",
-                value: reach,
-            });
-        }
+        tamis_core::check_positive("bed index reach (m)", reach)?;
         let rmax = bed_radius.iter().copied().fold(0.0, f64::max);
         let len = domain.lengths();
         let periodic = domain.periodic();

@@ -1,35 +1,16 @@
 //! Validation errors of the neighbour search.
 
+use tamis_core::CoreError;
 use thiserror::Error;
 
 /// An invalid input to a neighbour search. Every message names the parameter, its value and the
 /// bound it violates.
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum BroadphaseError {
-    /// A scalar parameter is NaN or infinite.
-    #[error("{what} = {value} is not finite: give a finite number")]
-    NotFinite {
-        /// The parameter.
-        what: &'static str,
-        /// Its value.
-        value: f64,
-    },
-    /// A scalar parameter that must be strictly positive is not.
-    #[error("{what} = {value} must be > 0")]
-    NotPositive {
-        /// The parameter.
-        what: &'static str,
-        /// Its value.
-        value: f64,
-    },
-    /// A scalar parameter that must be non-negative is negative.
-    #[error("{what} = {value} must be >= 0")]
-    Negative {
-        /// The parameter.
-        what: &'static str,
-        /// Its value.
-        value: f64,
-    },
+    /// A scalar parameter (skin, largest mobile radius, cell size, reach) failed a shared
+    /// check; the message names it, its value and the bound.
+    #[error(transparent)]
+    Core(#[from] CoreError),
     /// A sphere centre has a NaN or infinite coordinate.
     #[error("{what} {index} has position {value:?} with a non-finite coordinate")]
     BadPosition {

@@ -74,18 +74,7 @@ impl Grid {
         min_cell: f64,
         max_cells: u128,
     ) -> Result<Self, BroadphaseError> {
-        if !min_cell.is_finite() {
-            return Err(BroadphaseError::NotFinite {
-                what: "minimum cell size (m)",
-                value: min_cell,
-            });
-        }
-        if min_cell <= 0.0 {
-            return Err(BroadphaseError::NotPositive {
-                what: "minimum cell size (m)",
-                value: min_cell,
-            });
-        }
+        tamis_core::check_positive("minimum cell size (m)", min_cell)?;
         let len = domain.lengths();
         let periodic = domain.periodic();
         let h = min_cell * (1.0 + CELL_MARGIN);

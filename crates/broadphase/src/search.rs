@@ -52,30 +52,8 @@ impl SearchConfig {
     /// # Errors
     /// [`BroadphaseError`] for a negative or non-finite skin or a non-positive radius.
     pub fn validate(&self) -> Result<(), BroadphaseError> {
-        if !self.skin.is_finite() {
-            return Err(BroadphaseError::NotFinite {
-                what: "skin (m)",
-                value: self.skin,
-            });
-        }
-        if self.skin < 0.0 {
-            return Err(BroadphaseError::Negative {
-                what: "skin (m)",
-                value: self.skin,
-            });
-        }
-        if !self.max_mobile_radius.is_finite() {
-            return Err(BroadphaseError::NotFinite {
-                what: "max_mobile_radius (m)",
-                value: self.max_mobile_radius,
-            });
-        }
-        if self.max_mobile_radius <= 0.0 {
-            return Err(BroadphaseError::NotPositive {
-                what: "max_mobile_radius (m)",
-                value: self.max_mobile_radius,
-            });
-        }
+        tamis_core::check_non_negative("skin (m)", self.skin)?;
+        tamis_core::check_positive("max_mobile_radius (m)", self.max_mobile_radius)?;
         Ok(())
     }
 

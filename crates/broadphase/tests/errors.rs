@@ -1,7 +1,7 @@
 //! Bad input returns a clear error naming the value and the bound, for every method.
 
 use tamis_broadphase::{BedIndex, BroadphaseError, Grid, Method, SearchConfig};
-use tamis_core::{DVec3, Domain};
+use tamis_core::{CoreError, DVec3, Domain};
 
 fn domain() -> Domain {
     Domain::laterally_periodic(1.0, 1.0, 1.0).unwrap()
@@ -77,6 +77,29 @@ fn bad_radii_and_skin_are_rejected() {
         let e = s.rebuild(&[DVec3::splat(0.5)], &[]).unwrap_err();
         assert!(matches!(e, BroadphaseError::LengthMismatch { .. }), "{e}");
     }
+}
+
+#[test]
+fn scalar_parameters_fail_with_the_core_error_naming_value_and_bound() {
+    let d = domain();
+    let e = SearchConfig::new(-1e-3, 0.01).validate().unwrap_err();
+    assert_eq!(
+        e,
+        BroadphaseError::Core(CoreError::Negative {
+            what: "skin (m)",
+            value: -1e-3
+        })
+    );
+    assert_eq!(e.to_string(), "skin (m) = -0.001 must be >= 0");
+    let e = Grid::new(&d, 0.0).unwrap_err();
+    assert_eq!(e.to_string(), "minimum cell size (m) = 0 must be > 0");
+    let e = BedIndex::new(&d, &[DVec3::splat(0.5)], &[0.1], f64::NAN, 0.1).unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "bed index reach (m) = NaN is not finite: give a finite number"
+    );
+    // Transparent: shown as the core error, whose (empty) source is forwarded.
+    assert!(std::error::Error::source(&e).is_none());
 }
 
 #[test]
