@@ -20,11 +20,15 @@
 //!   thesis' values (0.2 D to 1 D) are smaller than the blobs themselves, so centre-to-centre
 //!   distances that small would make the blobs overlap.
 
+use std::ops::Bound::{Excluded, Included};
+
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
-use tamis_core::{Material, MaterialId, Particles};
+use tamis_core::{
+    Material, MaterialId, Particles, check_count, check_finite, check_interval, check_non_negative,
+    check_positive,
+};
 
-use crate::error::{finite, positive};
 use crate::powell::{ESTIMATED_PACKING_FRACTION, MIN_LATERAL_DIAMETERS};
 use crate::{PackingError, PackingReport, PowellParams, generate};
 
@@ -66,25 +70,17 @@ impl BlobParams {
     /// # Errors
     /// [`PackingError`] naming the first bad parameter.
     pub fn validate(&self) -> Result<(), PackingError> {
-        if self.count == 0 || self.count > crate::powell::MAX_COUNT {
-            return Err(PackingError::BadCount {
-                name: "blob count",
-                value: self.count,
-                bound: format!("must be in [1, {}]", crate::powell::MAX_COUNT),
-            });
-        }
-        positive("blob diameter", self.diameter, "m")?;
-        positive("blob epsilon", self.epsilon, "m")?;
-        if self.epsilon > self.diameter {
-            return Err(PackingError::OutOfRange {
-                name: "blob epsilon",
-                value: self.epsilon,
-                bound: format!("must be at most the diameter {} m", self.diameter),
-            });
-        }
-        finite("blob centre_xy.0", self.centre_xy.0)?;
-        finite("blob centre_xy.1", self.centre_xy.1)?;
-        finite("blob bottom_z", self.bottom_z)?;
+        check_count("blob count", self.count, 1, crate::powell::MAX_COUNT)?;
+        check_positive("blob diameter (m)", self.diameter)?;
+        check_interval(
+            "blob epsilon (m, <= the diameter)",
+            self.epsilon,
+            Excluded(0.0),
+            Included(self.diameter),
+        )?;
+        check_finite("blob centre_xy.0 (m)", self.centre_xy.0)?;
+        check_finite("blob centre_xy.1 (m)", self.centre_xy.1)?;
+        check_finite("blob bottom_z (m)", self.bottom_z)?;
         Ok(())
     }
 }
@@ -222,14 +218,7 @@ pub fn blob_pair(
     second: &BlobParams,
     l_sep: f64,
 ) -> Result<(Blob, Blob), PackingError> {
-    finite("l_sep", l_sep)?;
-    if l_sep < 0.0 {
-        return Err(PackingError::OutOfRange {
-            name: "l_sep",
-            value: l_sep,
-            bound: "must be ≥ 0 m (face-to-face gap)".into(),
-        });
-    }
+    check_non_negative("l_sep (m, face-to-face gap)", l_sep)?;
     let mut a = blob(first)?;
     let mut b = blob(second)?;
     let (cx, cy) = first.centre_xy;

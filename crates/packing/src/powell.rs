@@ -41,14 +41,14 @@
 //! exact to ~1e-15 D; a site overlapping any sphere by more than [`OVERLAP_TOL`]·D is refused.
 
 use std::collections::BinaryHeap;
+use std::ops::Bound::{Excluded, Included, Unbounded};
 
 use glam::DVec3;
 use rand::SeedableRng;
 use rand_xoshiro::Xoshiro256PlusPlus;
 use serde::{Deserialize, Serialize};
-use tamis_core::{Bed, Domain, MaterialId};
+use tamis_core::{Bed, Domain, MaterialId, check_count, check_interval};
 
-use crate::error::{finite, positive};
 use crate::grid::Grid;
 use crate::sites::Candidate;
 use crate::trilateration::{floor_site, three_sphere_site, three_sphere_site_unpolished};
@@ -170,55 +170,37 @@ impl PowellParams {
     /// # Errors
     /// [`PackingError`] naming the first bad parameter, its value and the bound.
     pub fn validate(&self) -> Result<(), PackingError> {
-        if self.count == 0 || self.count > MAX_COUNT {
-            return Err(PackingError::BadCount {
-                name: "count",
-                value: self.count,
-                bound: format!("must be in [1, {MAX_COUNT}]"),
-            });
-        }
+        check_count("count", self.count, 1, MAX_COUNT)?;
         let sampler = self.sampler()?;
         let dmax = sampler.max();
-        for (name, l) in [
-            ("lateral_size.0 (lx)", self.lateral_size.0),
-            ("lateral_size.1 (ly)", self.lateral_size.1),
+        for (what, l) in [
+            (
+                "lateral_size.0 (lx, m, >= MIN_LATERAL_DIAMETERS largest diameters)",
+                self.lateral_size.0,
+            ),
+            (
+                "lateral_size.1 (ly, m, >= MIN_LATERAL_DIAMETERS largest diameters)",
+                self.lateral_size.1,
+            ),
         ] {
-            positive(name, l, "m")?;
-            if l < MIN_LATERAL_DIAMETERS * dmax {
-                return Err(PackingError::OutOfRange {
-                    name,
-                    value: l,
-                    bound: format!(
-                        "must be at least {MIN_LATERAL_DIAMETERS} largest diameters = {} m",
-                        MIN_LATERAL_DIAMETERS * dmax
-                    ),
-                });
-            }
+            check_interval(what, l, Included(MIN_LATERAL_DIAMETERS * dmax), Unbounded)?;
         }
         if let Some(h) = self.max_height {
-            finite("max_height", h)?;
-            if h < dmax {
-                return Err(PackingError::OutOfRange {
-                    name: "max_height",
-                    value: h,
-                    bound: format!("must be at least the largest diameter {dmax} m"),
-                });
-            }
+            check_interval(
+                "max_height (m, >= the largest diameter)",
+                h,
+                Included(dmax),
+                Unbounded,
+            )?;
         }
-        positive("zone_thickness", self.zone_thickness, "mean diameters")?;
-        if self.zone_thickness > 2.0 {
-            return Err(PackingError::OutOfRange {
-                name: "zone_thickness",
-                value: self.zone_thickness,
-                bound: "must be at most 2 mean diameters".into(),
-            });
-        }
-        if let Selection::RandomSphere { tries: 0 } = self.selection {
-            return Err(PackingError::BadCount {
-                name: "selection tries",
-                value: 0,
-                bound: "must be at least 1".into(),
-            });
+        check_interval(
+            "zone_thickness (mean diameters)",
+            self.zone_thickness,
+            Excluded(0.0),
+            Included(2.0),
+        )?;
+        if let Selection::RandomSphere { tries } = self.selection {
+            check_count("selection tries", tries as usize, 1, usize::MAX)?;
         }
         Ok(())
     }

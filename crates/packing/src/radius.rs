@@ -11,6 +11,8 @@
 //!
 //! In both cases the mean diameter is exactly `D` (the distributions are symmetric).
 
+use std::ops::Bound::{Excluded, Included};
+
 use rand::RngExt;
 use serde::{Deserialize, Serialize};
 
@@ -44,19 +46,14 @@ impl DiameterSampler {
     /// [`PackingError`] if `mean` is not finite and positive, or `dispersion` is not in
     /// `[0, 1)` (uniform) or `[0, 0.5)` (Gaussian, so the truncated diameter stays positive).
     pub fn new(mean: f64, dispersion: f64, kind: Distribution) -> Result<Self, PackingError> {
-        crate::error::positive("mean_diameter", mean, "m")?;
-        crate::error::finite("dispersion", dispersion)?;
-        let limit = match kind {
-            Distribution::Uniform => 1.0,
-            Distribution::Gaussian => 1.0 / GAUSS_CUT,
+        tamis_core::check_positive("mean_diameter (m)", mean)?;
+        // Open at the top: a uniform dispersion of 1, or a Gaussian one of 1/GAUSS_CUT, would
+        // let the smallest diameter reach zero.
+        let (what, limit) = match kind {
+            Distribution::Uniform => ("dispersion (uniform distribution)", 1.0),
+            Distribution::Gaussian => ("dispersion (Gaussian distribution)", 1.0 / GAUSS_CUT),
         };
-        if !(0.0..limit).contains(&dispersion) {
-            return Err(PackingError::OutOfRange {
-                name: "dispersion",
-                value: dispersion,
-                bound: format!("must be in [0, {limit}) for a {kind:?} distribution"),
-            });
-        }
+        tamis_core::check_interval(what, dispersion, Included(0.0), Excluded(limit))?;
         Ok(Self {
             mean,
             dispersion,
