@@ -5,7 +5,9 @@
 use serde::{Deserialize, Serialize};
 use tamis_core::{ExitRecord, MomentSample};
 
-use crate::error::{AnalysisError, check_all_finite, check_len, check_positive, check_same_len};
+use tamis_core::{check_finite, check_positive};
+
+use crate::error::{AnalysisError, check_all_finite, check_len, check_same_len};
 use crate::stats::{Estimate, fit_line, mean_m2};
 use crate::transit::{count_drop_time, end_index};
 use crate::window::{LinearWindow, WindowOptions, find_linear_window};
@@ -194,12 +196,8 @@ pub fn d_perp_bridgwater(
     check_all_finite("positions y", y)?;
     let t = check_positive("transit time t (s)", transit_time)?;
     let (cx, cy) = centre.unwrap_or_else(|| (mean_m2(x).0, mean_m2(y).0));
-    if !(cx.is_finite() && cy.is_finite()) {
-        return Err(AnalysisError::NotPositive {
-            what: "Bridgwater centre",
-            value: if cx.is_finite() { cy } else { cx },
-        });
-    }
+    check_finite("Bridgwater centre x (m)", cx)?;
+    check_finite("Bridgwater centre y (m)", cy)?;
     let r2: Vec<f64> = x
         .iter()
         .zip(y)

@@ -31,7 +31,7 @@ pub enum AnalysisError {
         /// Length of the second input.
         right: usize,
     },
-    /// A value is NaN or infinite.
+    /// A value of a data series is NaN or infinite (scalar parameters: [`Self::Core`]).
     #[error("{what}[{index}] = {value} is not finite")]
     NotFinite {
         /// The input holding the value.
@@ -41,7 +41,7 @@ pub enum AnalysisError {
         /// The value.
         value: f64,
     },
-    /// A time or length that must not be negative is.
+    /// A time of a data series is negative (scalar parameters: [`Self::Core`]).
     #[error("{what}[{index}] = {value} is negative")]
     Negative {
         /// The input holding the value.
@@ -51,24 +51,10 @@ pub enum AnalysisError {
         /// The value.
         value: f64,
     },
-    /// A scalar parameter is not finite and strictly positive.
-    #[error("{what} = {value} must be finite and > 0")]
-    NotPositive {
-        /// The parameter.
-        what: &'static str,
-        /// Its value.
-        value: f64,
-    },
-    /// A parameter is outside its allowed range.
-    #[error("{what} = {value} is outside {bound}")]
-    OutOfRange {
-        /// The parameter.
-        what: &'static str,
-        /// Its value.
-        value: f64,
-        /// The allowed range, in words.
-        bound: &'static str,
-    },
+    /// A scalar parameter failed a shared check (not finite, not positive, negative, outside
+    /// its interval, a count out of range); the message names it, its value and the bound.
+    #[error(transparent)]
+    Core(#[from] tamis_core::CoreError),
     /// The data are valid numbers but carry no information for the estimator
     /// (all times equal, a curve that never rises, zero variance...).
     #[error("{what}: {detail}")]
@@ -116,15 +102,6 @@ pub(crate) fn check_times(what: &'static str, v: &[f64]) -> Result<(), AnalysisE
     }
 }
 
-/// Checks `x` is finite and `> 0`.
-pub(crate) fn check_positive(what: &'static str, x: f64) -> Result<f64, AnalysisError> {
-    if x.is_finite() && x > 0.0 {
-        Ok(x)
-    } else {
-        Err(AnalysisError::NotPositive { what, value: x })
-    }
-}
-
 /// Checks two slices pair up.
 pub(crate) fn check_same_len(what: &'static str, a: usize, b: usize) -> Result<(), AnalysisError> {
     if a == b {
@@ -161,5 +138,49 @@ pub(crate) fn check_len(what: &'static str, got: usize, need: usize) -> Result<(
         Err(AnalysisError::TooFew { what, got, need })
     } else {
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use tamis_core::CoreError;
+
+    use super::AnalysisError;
+    use crate::geometry::pore_volume;
+    use crate::mixing::{MixingOptions, Sampling, Species, rose_index};
+
+    #[test]
+    fn a_bad_parameter_is_the_core_error_by_name_value_and_bound() {
+        let e = pore_volume(-1e-3).unwrap_err();
+        assert_eq!(
+            e,
+            AnalysisError::Core(CoreError::NotPositive {
+                what: "bed diameter D (m)",
+                value: -1e-3
+            })
+        );
+        assert_eq!(e.to_string(), "bed diameter D (m) = -0.001 must be > 0");
+        let x = [0.0, 1.0, 2.0, 3.0];
+        let s = Species::new(&x, &x, 1.0);
+        let opts = MixingOptions {
+            sampling: Sampling::Samples(9),
+            ..Default::default()
+        };
+        let e = rose_index(s, s, &opts).unwrap_err().to_string();
+        assert_eq!(
+            e,
+            "number of samples K (at most the number of particles) = 9 is outside [2, 8]"
+        );
+        let opts = MixingOptions {
+            sampling: Sampling::SampleMass(0.5),
+            ..Default::default()
+        };
+        let e = rose_index(s, s, &opts).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "sample mass m0 (kg, m_min < m0 < M_a, Lominé 2007 eq. (5.11)) = 0.5 is outside (1, 4)"
+        );
+        // Transparent: shown as the core error, whose (empty) source is forwarded.
+        assert!(std::error::Error::source(&e).is_none());
     }
 }

@@ -1,7 +1,9 @@
 //! Geometry of a monodisperse bed (Lominé 2007 §1.3): the trapping thresholds Φ_a, Φ_b and the
 //! tetrahedral pore volume V_p that defines the crowding number N_p.
 
-use crate::error::{AnalysisError, check_positive};
+use tamis_core::{check_non_negative, check_positive};
+
+use crate::error::AnalysisError;
 
 /// Random close packing compacity used in the pore volume, C_RCP = 0.64 (§1.3.2).
 pub const C_RCP: f64 = 0.64;
@@ -44,13 +46,7 @@ pub fn pore_volume(bed_diameter: f64) -> Result<f64, AnalysisError> {
 /// # Errors
 /// A diameter not finite and positive, or `n` negative/non-finite.
 pub fn crowding_number(n: f64, d: f64, bed_d: f64) -> Result<f64, AnalysisError> {
-    if !(n.is_finite() && n >= 0.0) {
-        return Err(AnalysisError::OutOfRange {
-            what: "particle count N",
-            value: n,
-            bound: "[0, ∞)",
-        });
-    }
+    check_non_negative("particle count N", n)?;
     let d = check_positive("particle diameter d (m)", d)?;
     Ok(n * std::f64::consts::PI * d.powi(3) / 6.0 / pore_volume(bed_d)?)
 }
@@ -62,13 +58,7 @@ pub fn crowding_number(n: f64, d: f64, bed_d: f64) -> Result<f64, AnalysisError>
 /// As [`crowding_number`].
 pub fn particles_for_crowding(n_p: f64, d: f64, bed_d: f64) -> Result<f64, AnalysisError> {
     let per_particle = crowding_number(1.0, d, bed_d)?;
-    if !(n_p.is_finite() && n_p >= 0.0) {
-        return Err(AnalysisError::OutOfRange {
-            what: "crowding number N_p",
-            value: n_p,
-            bound: "[0, ∞)",
-        });
-    }
+    check_non_negative("crowding number N_p", n_p)?;
     Ok(n_p / per_particle)
 }
 

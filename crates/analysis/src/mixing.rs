@@ -18,9 +18,12 @@
 //! within one particle mass. Concentrations use the sample's actual mass,
 //! `c_a = m_a/(m_a + m_b)`, so they stay within [0, 1] ((5.13) divides by m₀).
 
-use serde::{Deserialize, Serialize};
+use std::ops::Bound::Excluded;
 
-use crate::error::{AnalysisError, check_all_finite, check_positive, check_same_len};
+use serde::{Deserialize, Serialize};
+use tamis_core::{check_count, check_finite, check_interval, check_non_negative, check_positive};
+
+use crate::error::{AnalysisError, check_all_finite, check_same_len};
 use crate::stats::{Estimate, mean_m2};
 
 /// One species: horizontal positions (m) and the mass of each of its particles (kg; the
@@ -139,55 +142,40 @@ pub fn rose_index(
 ) -> Result<MixingState, AnalysisError> {
     check_species("species a positions", &a)?;
     check_species("species b positions", &b)?;
-    if !(opts.axis.0.is_finite() && opts.axis.1.is_finite() && opts.direction.is_finite()) {
-        return Err(AnalysisError::OutOfRange {
-            what: "mixing axis/direction",
-            value: opts.direction,
-            bound: "finite values",
-        });
-    }
+    check_finite("mixing axis x (m)", opts.axis.0)?;
+    check_finite("mixing axis y (m)", opts.axis.1)?;
+    check_finite("mixing direction (rad)", opts.direction)?;
     let (na, nb) = (a.x.len(), b.x.len());
     let (ma, mb) = (na as f64 * a.particle_mass, nb as f64 * b.particle_mass);
     let total = ma + mb;
-    if !total.is_finite() {
-        return Err(AnalysisError::OutOfRange {
-            what: "total mass of both species",
-            value: total,
-            bound: "finite",
-        });
-    }
+    check_finite("total mass of both species (kg)", total)?;
     let n = na + nb;
     let m_min = a.particle_mass.min(b.particle_mass);
     let k = match opts.sampling {
         Sampling::Auto => ((n as f64).sqrt().round() as usize).max(2),
         Sampling::SampleMass(m0) => {
-            if !(m0 > m_min && m0 < ma.max(mb)) {
-                return Err(AnalysisError::OutOfRange {
-                    what: "sample mass m0",
-                    value: m0,
-                    bound: "(m_min, M_a) by (5.11)",
-                });
-            }
-            let k = (total / m0).round();
-            if k > n as f64 {
-                return Err(AnalysisError::OutOfRange {
-                    what: "sample mass m0",
-                    value: m0,
-                    bound: "large enough for at most one sample per particle",
-                });
-            }
-            (k as usize).max(2)
+            check_interval(
+                "sample mass m0 (kg, m_min < m0 < M_a, Lominé 2007 eq. (5.11))",
+                m0,
+                Excluded(m_min),
+                Excluded(ma.max(mb)),
+            )?;
+            // Finite and >= 0: m0 > m_min > 0. The cast saturates, so a huge K stays huge.
+            let k = (total / m0).round() as usize;
+            check_count(
+                "number of samples K = round(M/m0) (at most one per particle: raise m0)",
+                k,
+                0,
+                n,
+            )?;
+            k.max(2)
         }
-        Sampling::Samples(k) => {
-            if k < 2 || k > n {
-                return Err(AnalysisError::OutOfRange {
-                    what: "number of samples K",
-                    value: k as f64,
-                    bound: "[2, number of particles]",
-                });
-            }
-            k
-        }
+        Sampling::Samples(k) => check_count(
+            "number of samples K (at most the number of particles)",
+            k,
+            2,
+            n,
+        )?,
     };
     let cs = (opts.direction.cos(), opts.direction.sin());
     // Sort keys: order bits of l with the species in the lowest bit (a tie-break only).
@@ -252,13 +240,7 @@ pub fn concentration_profile(
 ) -> Result<Vec<(f64, f64)>, AnalysisError> {
     check_species("species a positions", &a)?;
     check_species("species b positions", &b)?;
-    if bins == 0 || bins > 1_000_000 {
-        return Err(AnalysisError::OutOfRange {
-            what: "concentration bins",
-            value: bins as f64,
-            bound: "[1, 10⁶]",
-        });
-    }
+    check_count("concentration bins", bins, 1, 1_000_000)?;
     let cs = (opts.direction.cos(), opts.direction.sin());
     let la: Vec<f64> =
         a.x.iter()
@@ -332,13 +314,7 @@ pub fn mixing_plateau(
             detail: format!("times must increase (t[{}] = {})", i + 1, t[i + 1]),
         });
     }
-    if !(tolerance >= 0.0) {
-        return Err(AnalysisError::OutOfRange {
-            what: "plateau tolerance",
-            value: tolerance,
-            bound: "[0, ∞)",
-        });
-    }
+    check_non_negative("plateau tolerance", tolerance)?;
     let n = t.len();
     // At most ~256 candidate starts, so long series cost O(256 n).
     let stride = ((n - min) / 256).max(1);

@@ -5,7 +5,9 @@
 use serde::{Deserialize, Serialize};
 use tamis_core::ExitRecord;
 
-use crate::error::{AnalysisError, check_all_finite, check_positive, check_same_len};
+use tamis_core::{check_count, check_finite, check_positive};
+
+use crate::error::{AnalysisError, check_all_finite, check_same_len};
 use crate::levenberg_marquardt::{LmOptions, Model, Termination, Transform, minimise};
 use crate::stats::Estimate;
 
@@ -49,13 +51,9 @@ impl Receptacle {
             check_all_finite("exit positions y", y)?;
         }
         let cell = check_positive("receptacle cell size (m)", cell)?;
-        if n == 0 || n > 4096 || !(centre.0.is_finite() && centre.1.is_finite()) {
-            return Err(AnalysisError::OutOfRange {
-                what: "receptacle cells per side",
-                value: n as f64,
-                bound: "[1, 4096] with a finite centre",
-            });
-        }
+        check_count("receptacle cells per side", n, 1, 4096)?;
+        check_finite("receptacle centre x (m)", centre.0)?;
+        check_finite("receptacle centre y (m)", centre.1)?;
         let half = cell * n as f64 / 2.0;
         let mut counts = vec![0u32; n * n];
         let mut outside = 0;

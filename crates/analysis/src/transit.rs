@@ -129,13 +129,7 @@ pub struct Histogram {
 /// Empty/NaN/negative input, `bins == 0`, or all values equal.
 pub fn time_distribution(times: &[f64], bins: usize) -> Result<Histogram, AnalysisError> {
     check_times("transit times", times)?;
-    if bins == 0 || bins > 1_000_000 {
-        return Err(AnalysisError::OutOfRange {
-            what: "histogram bins",
-            value: bins as f64,
-            bound: "[1, 10⁶]",
-        });
-    }
+    tamis_core::check_count("histogram bins", bins, 1, 1_000_000)?;
     let (lo, hi) = time_span("transit-time distribution", times)?;
     let w = (hi - lo) / bins as f64;
     let mut counts = vec![0usize; bins];

@@ -139,13 +139,7 @@ pub fn find_linear_window(
             ),
         });
     }
-    if !(opts.tolerance >= 0.0) {
-        return Err(AnalysisError::OutOfRange {
-            what: "window tolerance",
-            value: opts.tolerance,
-            bound: "[0, ∞)",
-        });
-    }
+    tamis_core::check_non_negative("window tolerance", opts.tolerance)?;
     let min = opts.min_points.max(6);
     let end = end.min(t.len());
     crate::error::check_len(what, end, min)?;

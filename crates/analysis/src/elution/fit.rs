@@ -6,7 +6,9 @@ use serde::{Deserialize, Serialize};
 use tamis_core::Observations;
 
 use super::laws::{ElutionLaw, LawParams, Param, eval, exp_peclet};
-use crate::error::{AnalysisError, check_positive, check_same_len, check_times};
+use tamis_core::{check_finite, check_non_negative, check_positive};
+
+use crate::error::{AnalysisError, check_same_len, check_times};
 use crate::levenberg_marquardt::{LmOptions, Model, Termination, Transform, minimise};
 use crate::stats::Estimate;
 
@@ -331,13 +333,11 @@ pub fn fit_elution(
                 detail: format!("{} is not a parameter of this law", p.name()),
             });
         }
-        let ok = value.is_finite() && (transform(*p) == Transform::Linear || value > 0.0);
-        if !ok {
-            return Err(AnalysisError::OutOfRange {
-                what: p.name(),
-                value,
-                bound: "finite (and > 0 for V, D_par, C0, R)",
-            });
+        // Log-transformed parameters (V, D_par, C0, R) are fitted as ln p, so must be > 0.
+        if transform(*p) == Transform::Linear {
+            check_finite(p.name(), value)?;
+        } else {
+            check_positive(p.name(), value)?;
         }
     }
     let w = weights(&opts.weighting, t)?;
@@ -436,13 +436,7 @@ fn weights(w: &Weighting, t: &[f64]) -> Result<Vec<f64>, AnalysisError> {
     match w {
         Weighting::Uniform => Ok(vec![1.0; t.len()]),
         Weighting::ShortTimes { until, factor } => {
-            if !until.is_finite() {
-                return Err(AnalysisError::OutOfRange {
-                    what: "short-time weighting `until` (s)",
-                    value: *until,
-                    bound: "finite values",
-                });
-            }
+            check_finite("short-time weighting `until` (s)", *until)?;
             let f = check_positive("short-time weighting factor", *factor)?;
             Ok(t.iter()
                 .map(|&ti| if ti <= *until { f } else { 1.0 })
@@ -450,12 +444,8 @@ fn weights(w: &Weighting, t: &[f64]) -> Result<Vec<f64>, AnalysisError> {
         }
         Weighting::PerPoint(w) => {
             check_same_len("elution weights vs times", w.len(), t.len())?;
-            if let Some(i) = w.iter().position(|v| !(v.is_finite() && *v >= 0.0)) {
-                return Err(AnalysisError::OutOfRange {
-                    what: "elution weight",
-                    value: w[i],
-                    bound: "[0, ∞)",
-                });
+            for &v in w {
+                check_non_negative("elution weight", v)?;
             }
             Ok(w.clone())
         }
