@@ -3,6 +3,7 @@
 use serde::{Deserialize, Serialize};
 use tamis_core::MaterialId;
 
+use crate::error::{EventError, check_range};
 use crate::roots::RootMethod;
 
 /// Whose clock decides whether a particle–particle collision is elastic under the TC model
@@ -117,6 +118,70 @@ impl Default for EventConfig {
             overlap_tolerance: 1e-9,
             cell_size: None,
             max_events: None,
+        }
+    }
+}
+
+impl EventConfig {
+    /// Checks the values that need no system: t_c ≥ 0, gravity > 0, the overlap tolerance in
+    /// [0, 1], the stall rule's minimum interval ≥ 0 and a finite plane height (all finite).
+    /// The engine checks the rest against the system at construction (restitution table, plane
+    /// material, cell size against the largest particle).
+    ///
+    /// # Errors
+    /// [`EventError::OutOfRange`] naming the first value outside its range.
+    pub fn validate(&self) -> Result<(), EventError> {
+        check_range("TC duration t_c (s)", self.t_c, 0.0, f64::MAX)?;
+        check_range("gravity (m/s^2)", self.gravity, f64::MIN_POSITIVE, f64::MAX)?;
+        check_range("overlap tolerance", self.overlap_tolerance, 0.0, 1.0)?;
+        check_range(
+            "stall min_mean_interval (s)",
+            self.stall.min_mean_interval,
+            0.0,
+            f64::MAX,
+        )?;
+        if let Some(pl) = self.plane {
+            check_range("plane z (m)", pl.z, f64::MIN, f64::MAX)?;
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn validate_accepts_the_defaults_and_names_a_bad_value() {
+        EventConfig::default().validate().unwrap();
+        for (cfg, name) in [
+            (
+                EventConfig {
+                    gravity: f64::NAN,
+                    ..EventConfig::default()
+                },
+                "gravity",
+            ),
+            (
+                EventConfig {
+                    overlap_tolerance: 2.0,
+                    ..EventConfig::default()
+                },
+                "overlap tolerance",
+            ),
+            (
+                EventConfig {
+                    plane: Some(Plane {
+                        z: f64::INFINITY,
+                        material: 0,
+                    }),
+                    ..EventConfig::default()
+                },
+                "plane z",
+            ),
+        ] {
+            let msg = cfg.validate().unwrap_err().to_string();
+            assert!(msg.contains(name), "{msg}");
         }
     }
 }

@@ -66,3 +66,17 @@ pub enum EventError {
     #[error("event budget exhausted: {0} events processed")]
     EventBudget(u64),
 }
+
+/// `Ok` if `value` is finite and in `[min, max]`, else [`EventError::OutOfRange`] naming it.
+pub(crate) fn check_range(what: &str, value: f64, min: f64, max: f64) -> Result<(), EventError> {
+    if value.is_finite() && value >= min && value <= max {
+        Ok(())
+    } else {
+        Err(EventError::OutOfRange {
+            what: what.to_string(),
+            value,
+            min,
+            max,
+        })
+    }
+}

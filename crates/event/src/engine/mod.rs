@@ -17,7 +17,7 @@ use tamis_broadphase::{BedIndex, DoubleLinkCells, Grid};
 
 use crate::calendar::{Calendar, Event, EventKind};
 use crate::config::EventConfig;
-use crate::error::EventError;
+use crate::error::{EventError, check_range};
 use crate::operator::Restitution;
 use crate::predict::{fall_time, flight};
 
@@ -98,8 +98,9 @@ impl EventEngine {
     /// Builds the engine and schedules the first events.
     ///
     /// # Errors
-    /// [`EventError`] for an invalid system, restitution outside [0, 1] (e_t outside [−1, 1]),
-    /// t_c < 0, non-positive gravity, a domain that is not laterally periodic, a particle
+    /// [`EventError`] for an invalid system or stop rule, a configuration refused by
+    /// [`EventConfig::validate`], restitution outside [0, 1] (e_t outside [−1, 1]), a domain
+    /// that is not laterally periodic, a cell narrower than the largest particle, a particle
     /// outside the box, or an initial overlap beyond `config.overlap_tolerance`.
     pub fn new(
         system: System,
@@ -109,83 +110,24 @@ impl EventEngine {
     ) -> Result<Self, EventError> {
         system.validate()?;
         stop.validate()?;
-        let range = |what: &str, value: f64, min: f64, max: f64| -> Result<(), EventError> {
-            if value.is_finite() && value >= min && value <= max {
-                Ok(())
-            } else {
-                Err(EventError::OutOfRange {
-                    what: what.to_string(),
-                    value,
-                    min,
-                    max,
-                })
-            }
-        };
-        range("TC duration t_c (s)", config.t_c, 0.0, f64::MAX)?;
-        range(
-            "gravity (m/s^2)",
-            config.gravity,
-            f64::MIN_POSITIVE,
-            f64::MAX,
-        )?;
-        range("overlap tolerance", config.overlap_tolerance, 0.0, 1.0)?;
-        range(
-            "stall min_mean_interval (s)",
-            config.stall.min_mean_interval,
-            0.0,
-            f64::MAX,
-        )?;
-        if !observe.exit_floor_z.is_finite() {
-            return Err(EventError::OutOfRange {
-                what: "exit floor z (m)".into(),
-                value: observe.exit_floor_z,
-                min: f64::MIN,
-                max: f64::MAX,
-            });
-        }
-        let per = system.domain.periodic();
-        if !(per[0] && per[1] && !per[2]) {
-            return Err(EventError::Domain(per));
-        }
+        config.validate()?;
+        validate_for(&config, &system, &observe)?;
         let nmat = system.materials.len();
         let mut e_table = Vec::with_capacity(nmat * nmat);
         for a in 0..nmat {
             for b in 0..nmat {
                 let p = system.materials.pair(a as MaterialId, b as MaterialId);
-                range(
-                    &format!("normal restitution e_n of materials ({a}, {b})"),
-                    p.restitution,
-                    0.0,
-                    1.0,
-                )?;
-                range(
-                    &format!("tangential restitution e_t of materials ({a}, {b})"),
-                    p.tangential_restitution,
-                    -1.0,
-                    1.0,
-                )?;
                 e_table.push(Restitution {
                     normal: p.restitution,
                     tangential: p.tangential_restitution,
                 });
             }
         }
-        if let Some(pl) = config.plane {
-            system.materials.check_id(pl.material)?;
-            range("plane z (m)", pl.z, f64::MIN, f64::MAX)?;
-        }
         let domain = system.domain;
         let parts = system.particles;
         let n = parts.len();
         let r_max = parts.max_radius();
-        let min_cell = 2.0 * r_max * (1.0 + 1e-12);
-        let cell_size = match config.cell_size {
-            Some(s) => {
-                range("cell size (m)", s, min_cell, f64::MAX)?;
-                s
-            }
-            None => min_cell,
-        };
+        let cell_size = config.cell_size.unwrap_or_else(|| min_cell(r_max));
         let bed = system.bed;
         // Shared cell structures (tamis-broadphase): the grid, O(1) double-link moves and the
         // static per-cell bed lists (complete for mobiles up to r_max).
@@ -566,4 +508,52 @@ impl EventEngine {
         self.vel[i] = v;
         self.t_local[i] = t;
     }
+}
+
+/// Smallest cell width for particles up to radius `r_max`: one diameter, so that contacts are
+/// found in the 27 neighbouring cells.
+fn min_cell(r_max: f64) -> f64 {
+    2.0 * r_max * (1.0 + 1e-12)
+}
+
+/// The checks of [`EventEngine::new`] that need the system and observers besides
+/// [`EventConfig::validate`]: a finite exit floor, a domain periodic in x and y only, every
+/// restitution of the material table in range, the plane's material, and a cell at least one
+/// particle diameter wide.
+fn validate_for(
+    config: &EventConfig,
+    system: &System,
+    observe: &ObserverConfig,
+) -> Result<(), EventError> {
+    check_range("exit floor z (m)", observe.exit_floor_z, f64::MIN, f64::MAX)?;
+    let per = system.domain.periodic();
+    if !(per[0] && per[1] && !per[2]) {
+        return Err(EventError::Domain(per));
+    }
+    let nmat = system.materials.len();
+    for a in 0..nmat {
+        for b in 0..nmat {
+            let p = system.materials.pair(a as MaterialId, b as MaterialId);
+            check_range(
+                &format!("normal restitution e_n of materials ({a}, {b})"),
+                p.restitution,
+                0.0,
+                1.0,
+            )?;
+            check_range(
+                &format!("tangential restitution e_t of materials ({a}, {b})"),
+                p.tangential_restitution,
+                -1.0,
+                1.0,
+            )?;
+        }
+    }
+    if let Some(pl) = config.plane {
+        system.materials.check_id(pl.material)?;
+    }
+    if let Some(s) = config.cell_size {
+        let min = min_cell(system.particles.max_radius());
+        check_range("cell size (m)", s, min, f64::MAX)?;
+    }
+    Ok(())
 }
