@@ -270,6 +270,19 @@ impl Default for ObserverConfig {
     }
 }
 
+impl ObserverConfig {
+    /// Only what every run records: exits through the floor at z = 0 (and the particles an
+    /// engine declares trapped). No moment samples, no first-passage plane. Another floor:
+    /// `ObserverConfig { exit_floor_z, ..ObserverConfig::none() }`.
+    pub fn none() -> Self {
+        Self {
+            sample_interval: f64::INFINITY,
+            passage_z: None,
+            exit_floor_z: 0.0,
+        }
+    }
+}
+
 /// When a run stops. A run ends when every particle has exited or been declared trapped, or at
 /// `time_cap`. With friction a grain can stay wedged forever (seen in LIGGGHTS with μ = 0.3),
 /// so a particle that stays within `rest_speed × rest_time` of one position for `rest_time`

@@ -44,9 +44,8 @@ fn main() {
         ..EventConfig::default()
     };
     let observe = ObserverConfig {
-        sample_interval: f64::INFINITY,
-        passage_z: None,
         exit_floor_z: -1.0,
+        ..ObserverConfig::none()
     };
     let stop = StopRule {
         time_cap: 1e6,

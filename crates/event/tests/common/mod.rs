@@ -35,9 +35,8 @@ pub fn particle(parts: &mut Particles, id: u32, pos: DVec3, vel: DVec3, r: f64) 
 /// Observers that record exits below `exit_floor_z` (m) only: no samples, no passage plane.
 pub fn exits_below(exit_floor_z: f64) -> ObserverConfig {
     ObserverConfig {
-        sample_interval: f64::INFINITY,
-        passage_z: None,
         exit_floor_z,
+        ..ObserverConfig::none()
     }
 }
 
