@@ -46,7 +46,7 @@ impl Default for RestRule {
 
 /// Stall detection: every `window` events, the clock must have advanced by at least
 /// `window × min_mean_interval`; otherwise the run stops with
-/// [`EventError::Stall`](crate::EventError::Stall).
+/// [`EventError::Stall`].
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct StallRule {
     /// Events per check.
