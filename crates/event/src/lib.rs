@@ -11,8 +11,9 @@
 //! - [`calendar`]: the event heap with per-particle collision counters;
 //! - cells, O(1) moves, bed lists and crossing times come from `tamis-broadphase`
 //!   (`Grid`, `DoubleLinkCells`, `BedIndex`, `Grid::exit`);
-//! - [`engine`]: [`EventEngine`], with the TC model (3.17), a rest rule, stall detection and
-//!   the shared observers of `tamis_core::observe`;
+//! - [`engine`]: [`EventEngine`], with the TC model (3.17), a rest rule and stall detection;
+//!   it reports through the `tamis_core::Observer` seam (`run_with`, `step_with`) to its own
+//!   `tamis_core::Recorder` and to the caller's observer;
 //! - [`scenes`]: seeded random closed boxes for invariant tests and the `energy_drift` example.
 //!
 //! ```no_run
@@ -40,6 +41,6 @@ pub mod roots;
 pub mod scenes;
 
 pub use config::{EventConfig, Plane, RestRule, StallRule, TcPairRule};
-pub use engine::{EventEngine, EventKindRecord, EventMix, EventOutcome, EventRecord};
+pub use engine::{EventEngine, EventKindRecord, EventMix, EventOutcome, EventRecord, EventStop};
 pub use error::EventError;
 pub use roots::RootMethod;

@@ -2,7 +2,7 @@
 //! model (3.17) and the rest rule, exits and cell crossings.
 
 use glam::DVec3;
-use tamis_core::{ExitRecord, MaterialId, MomentSample, TrappedRecord};
+use tamis_core::{ExitRecord, MaterialId, Observer, TrappedRecord};
 
 use super::{EventEngine, EventKindRecord, EventRecord, State};
 use crate::calendar::{Event, EventKind};
@@ -21,9 +21,9 @@ impl EventEngine {
         self.cfg.t_c > 0.0 && self.now - self.t_last[i] < self.cfg.t_c
     }
 
-    /// Applies the valid event `ev` (the clock is already at its time) and re-predicts what
-    /// it changed.
-    pub(super) fn process(&mut self, ev: Event) -> EventRecord {
+    /// Applies the valid event `ev` (the clock is already at its time), reports what it
+    /// recorded to the recorder and `obs`, and re-predicts what it changed.
+    pub(super) fn process<O: Observer + ?Sized>(&mut self, ev: Event, obs: &mut O) -> EventRecord {
         let t = ev.time;
         let i = ev.i as usize;
         let mut rec = EventRecord {
@@ -36,32 +36,18 @@ impl EventEngine {
         match ev.kind {
             EventKind::Sample => {
                 self.mix.other += 1;
-                let pos: Vec<DVec3> = (0..self.pos.len())
-                    .filter(|&k| self.state[k] == State::Active)
-                    .map(|k| self.state_at(k, t).0)
-                    .collect();
-                if let Some(s) = MomentSample::from_positions(t, pos) {
-                    self.obs.samples.push(s);
-                }
-                let next = t + self.observe.sample_interval;
-                if next <= self.stop.time_cap && next > t {
-                    self.cal.push(Event {
-                        time: next,
-                        i: 0,
-                        ci: 0,
-                        kind: EventKind::Sample,
-                    });
-                }
+                self.take_sample(t, obs);
             }
             EventKind::Exit => {
                 self.mix.exits += 1;
-                self.advance(i, t);
-                self.obs.exits.push(ExitRecord {
+                self.advance(i, t, obs);
+                let r = ExitRecord {
                     id: self.id[i],
                     time: t,
                     x: self.pos[i].x,
                     y: self.pos[i].y,
-                });
+                };
+                self.report_exit(obs, r);
                 // Exited particles stay filed in their (bottom-layer) cell and are skipped by
                 // state: the double-link lists only remove by swap, which would renumber.
                 self.state[i] = State::Exited;
@@ -71,7 +57,7 @@ impl EventEngine {
             }
             EventKind::Cell { axis, dir } => {
                 self.mix.cell_crossings += 1;
-                self.advance(i, t);
+                self.advance(i, t, obs);
                 let c = self.grid.unindex(self.cells.cell_of_sphere(i as u32));
                 if let Some(next) = self.grid.across(c, axis as usize, dir > 0) {
                     self.cells.move_to(i as u32, self.grid.index(next));
@@ -85,7 +71,7 @@ impl EventEngine {
             }
             EventKind::Plane => {
                 self.mix.plane += 1;
-                self.advance(i, t);
+                self.advance(i, t, obs);
                 let pl = self.cfg.plane.expect("plane events need a plane");
                 let mut e = self.restitution(self.mat[i], pl.material);
                 if self.tc_elastic(i) {
@@ -97,12 +83,12 @@ impl EventEngine {
                 rec.approach_speed = (-self.vel[i].z).max(0.0);
                 rec.restitution = e.normal;
                 self.hit_fixed(i, DVec3::Z, e);
-                rec.rested = self.after_collision(i);
+                rec.rested = self.after_collision(i, obs);
                 rec.kind = EventKindRecord::Plane { i };
             }
             EventKind::Grain { k } => {
                 self.mix.particle_grain += 1;
-                self.advance(i, t);
+                self.advance(i, t, obs);
                 let k = k as usize;
                 // At contact |r| = R + r < L/2 (checked by the bed index), so the minimum image
                 // is the grain the prediction used.
@@ -117,19 +103,19 @@ impl EventEngine {
                 rec.approach_speed = (-self.vel[i].dot(n)).max(0.0);
                 rec.restitution = e.normal;
                 self.hit_fixed(i, n, e);
-                rec.rested = self.after_collision(i);
+                rec.rested = self.after_collision(i, obs);
                 rec.kind = EventKindRecord::ParticleGrain { i, k };
             }
             EventKind::Pair { j, .. } => {
                 self.mix.particle_particle += 1;
                 let j = j as usize;
-                self.advance(i, t);
+                self.advance(i, t, obs);
                 let mut e = self.restitution(self.mat[i], self.mat[j]);
                 let resting = self.state[j] == State::Resting;
                 let elastic = if resting {
                     self.tc_elastic(i)
                 } else {
-                    self.advance(j, t);
+                    self.advance(j, t, obs);
                     match self.cfg.tc_pair_rule {
                         TcPairRule::Either => self.tc_elastic(i) || self.tc_elastic(j),
                         TcPairRule::Both => self.tc_elastic(i) && self.tc_elastic(j),
@@ -146,7 +132,7 @@ impl EventEngine {
                 rec.restitution = e.normal;
                 if resting {
                     self.hit_fixed(i, n, e);
-                    rec.rested = self.after_collision(i);
+                    rec.rested = self.after_collision(i, obs);
                 } else {
                     let si = self.side(i);
                     let sj = self.side(j);
@@ -159,8 +145,8 @@ impl EventEngine {
                     self.omega[i] = a.omega;
                     self.vel[j] = b.vel;
                     self.omega[j] = b.omega;
-                    let ri = self.after_collision(i);
-                    let rj = self.after_collision(j);
+                    let ri = self.after_collision(i, obs);
+                    let rj = self.after_collision(j, obs);
                     rec.rested = ri || rj;
                 }
                 rec.kind = EventKindRecord::ParticleParticle { i, j };
@@ -207,7 +193,7 @@ impl EventEngine {
     }
 
     /// TC clock, rest rule, then re-prediction. Returns whether the particle was put to rest.
-    fn after_collision(&mut self, i: usize) -> bool {
+    fn after_collision<O: Observer + ?Sized>(&mut self, i: usize, obs: &mut O) -> bool {
         self.t_last[i] = self.now;
         if let Some(rest) = self.cfg.rest {
             if self.vel[i].length() < self.stop.rest_speed {
@@ -216,7 +202,7 @@ impl EventEngine {
                 }
                 self.low_count[i] += 1;
                 if self.low_count[i] >= rest.collisions {
-                    self.make_rest(i);
+                    self.make_rest(i, obs);
                     return true;
                 }
             } else {
@@ -228,17 +214,18 @@ impl EventEngine {
     }
 
     /// Puts particle `i` to rest where it is (the rest rule): an immobile obstacle from now on.
-    fn make_rest(&mut self, i: usize) {
+    fn make_rest<O: Observer + ?Sized>(&mut self, i: usize, obs: &mut O) {
         self.vel[i] = DVec3::ZERO;
         self.omega[i] = DVec3::ZERO;
         self.state[i] = State::Resting;
         self.counter[i] = self.counter[i].wrapping_add(1);
         self.active -= 1;
-        self.obs.trapped.push(TrappedRecord {
+        let r = TrappedRecord {
             id: self.id[i],
             position: self.pos[i],
             since: self.low_since[i],
-        });
+        };
+        self.report_trapped(obs, r);
         // Neighbours predicted against a moving i; re-predict them against the obstacle.
         let mut nb = Vec::new();
         self.for_neighbours(i, None, |j| nb.push(j));

@@ -10,7 +10,8 @@ use std::time::Instant;
 
 use glam::DVec3;
 use tamis_core::{
-    Domain, MaterialId, Observations, ObserverConfig, PassageRecord, StopRule, System,
+    Domain, ExitRecord, MaterialId, Observations, Observer, ObserverConfig, PassageRecord,
+    Recorder, StopRule, System, TrappedRecord, View,
 };
 
 use tamis_broadphase::{BedIndex, DoubleLinkCells, Grid};
@@ -25,7 +26,7 @@ mod collide;
 mod record;
 mod schedule;
 
-pub use record::{EventKindRecord, EventMix, EventOutcome, EventRecord};
+pub use record::{EventKindRecord, EventMix, EventOutcome, EventRecord, EventStop};
 
 use schedule::valid_event;
 
@@ -71,13 +72,29 @@ pub struct EventEngine {
     g: f64,
     now: f64,
     active: usize,
-    obs: Observations,
+    /// The standard observer: every record goes to it and to the caller's observer.
+    recorder: Recorder,
+    /// Time of the pending sample event (∞: none); an earlier request supersedes it.
+    sample_at: f64,
+    /// Reused buffers of the sample views.
+    view_buf: ViewBuf,
     events: u64,
     mix: EventMix,
     stall_mark: (u64, f64),
-    finished: bool,
+    /// Why the run ended; `None` while it goes on.
+    ended: Option<EventStop>,
     wall: f64,
     compact_at: usize,
+}
+
+/// The columns of a [`View`], kept between samples to reuse their allocations.
+#[derive(Debug, Default)]
+struct ViewBuf {
+    id: Vec<u32>,
+    pos: Vec<DVec3>,
+    vel: Vec<DVec3>,
+    radius: Vec<f64>,
+    resting: Vec<bool>,
 }
 
 impl std::fmt::Debug for EventEngine {
@@ -182,11 +199,13 @@ impl EventEngine {
             g: config.gravity,
             now: t0,
             active: n,
-            obs: Observations::new(n),
+            recorder: Recorder::new(n, t0, observe.sample_interval),
+            sample_at: f64::INFINITY,
+            view_buf: ViewBuf::default(),
             events: 0,
             mix: EventMix::default(),
             stall_mark: (0, t0),
-            finished: false,
+            ended: (n == 0).then_some(EventStop::Settled),
             wall: 0.0,
             compact_at: 4 * n + 4096,
         };
@@ -201,17 +220,8 @@ impl EventEngine {
         for i in 0..n {
             eng.schedule(i);
         }
-        if observe.sample_interval.is_finite() && observe.sample_interval > 0.0 {
-            eng.cal.push(Event {
-                time: t0,
-                i: 0,
-                ci: 0,
-                kind: EventKind::Sample,
-            });
-        }
-        if n == 0 {
-            eng.finished = true;
-        }
+        // The first sample (the recorder's at t0, or an observer's) is scheduled when a run
+        // starts: only then is the caller's observer known.
         Ok(eng)
     }
 
@@ -287,9 +297,14 @@ impl EventEngine {
         self.now
     }
 
-    /// Observations so far.
+    /// Observations so far (the engine's [`Recorder`]).
     pub fn observations(&self) -> &Observations {
-        &self.obs
+        self.recorder.observations()
+    }
+
+    /// Why the run ended, or `None` while it goes on (see [`EventStop`]).
+    pub fn stop_reason(&self) -> Option<EventStop> {
+        self.ended
     }
 
     /// Events by kind so far.
@@ -368,21 +383,45 @@ impl EventEngine {
     /// [`EventError::Stall`] on inelastic collapse, [`EventError::EventBudget`], or an
     /// accounting failure.
     pub fn run(&mut self) -> Result<EventOutcome, EventError> {
+        self.run_with(&mut ())
+    }
+
+    /// As [`run`](Self::run), reporting to `obs` as well as to the engine's recorder: every
+    /// exit, first passage and trapped particle as it is found, a [`View`] at each time `obs`
+    /// asks for ([`Observer::next_sample`]), and an [`EventNote`](tamis_core::EventNote) per
+    /// processed event. The run also ends, with [`EventStop::Observer`], after the event at
+    /// which [`Observer::stop_requested`] turns true.
+    ///
+    /// First passages are reported when a particle is advanced past the plane, which with
+    /// local clocks is not in time order; the recorder sorts its records at the end.
+    ///
+    /// # Errors
+    /// As [`run`](Self::run).
+    pub fn run_with<O: Observer + ?Sized>(
+        &mut self,
+        obs: &mut O,
+    ) -> Result<EventOutcome, EventError> {
         let start = Instant::now();
-        let res = (|| {
-            while self.step_inner()?.is_some() {}
-            Ok::<(), EventError>(())
-        })();
+        self.request_sample(obs);
+        let res = loop {
+            match self.step_inner(obs) {
+                Ok(Some(_)) => {}
+                Ok(None) => break Ok(()),
+                Err(e) => break Err(e),
+            }
+        };
         self.wall += start.elapsed().as_secs_f64();
         res?;
-        self.obs.check_accounting(self.active)?;
+        let observations = self.recorder.observations();
+        observations.check_accounting(self.active)?;
         Ok(EventOutcome {
-            observations: self.obs.clone(),
+            observations: observations.clone(),
             events: self.events,
             event_mix: self.mix,
             wall_s: self.wall,
             sim_time: self.now,
             still_inside: self.active,
+            stop: self.ended.unwrap_or(EventStop::Settled),
         })
     }
 
@@ -391,31 +430,119 @@ impl EventEngine {
     /// # Errors
     /// As [`run`](Self::run).
     pub fn step(&mut self) -> Result<Option<EventRecord>, EventError> {
+        self.step_with(&mut ())
+    }
+
+    /// As [`step`](Self::step), reporting to `obs` as [`run_with`](Self::run_with) does; the
+    /// records an event produces come before its [`EventNote`](tamis_core::EventNote). `obs`
+    /// may differ from call to call: each call first schedules a sample at the earliest time
+    /// the recorder or `obs` wants one, if that is before the pending sample.
+    ///
+    /// # Errors
+    /// As [`run`](Self::run).
+    pub fn step_with<O: Observer + ?Sized>(
+        &mut self,
+        obs: &mut O,
+    ) -> Result<Option<EventRecord>, EventError> {
         let start = Instant::now();
-        let r = self.step_inner();
+        self.request_sample(obs);
+        let r = self.step_inner(obs);
         self.wall += start.elapsed().as_secs_f64();
         r
     }
 
-    fn step_inner(&mut self) -> Result<Option<EventRecord>, EventError> {
-        if self.finished {
+    /// Schedules a sample event at the earliest time the recorder or `obs` wants one, unless
+    /// one is pending already by then (the later one then goes stale). A time already past is
+    /// sampled now.
+    fn request_sample<O: Observer + ?Sized>(&mut self, obs: &O) {
+        if self.ended.is_some() {
+            return;
+        }
+        let want = self.recorder.next_sample().min(obs.next_sample());
+        if want < self.sample_at && want <= self.stop.time_cap {
+            self.push_sample(want.max(self.now));
+        }
+    }
+
+    /// Puts the sample event at `t` on the calendar; it is the only valid one.
+    fn push_sample(&mut self, t: f64) {
+        self.sample_at = t;
+        self.cal.push(Event {
+            time: t,
+            i: 0,
+            ci: 0,
+            kind: EventKind::Sample,
+        });
+    }
+
+    /// The sample event at `t`: a [`View`] of every particle still in the box, advanced to
+    /// `t` without moving the engine's state, to whichever of the recorder and `obs` is due;
+    /// then the next sample event at the earliest time either wants.
+    fn take_sample<O: Observer + ?Sized>(&mut self, t: f64, obs: &mut O) {
+        let mut b = std::mem::take(&mut self.view_buf);
+        b.id.clear();
+        b.pos.clear();
+        b.vel.clear();
+        b.radius.clear();
+        b.resting.clear();
+        for k in (0..self.pos.len()).filter(|&k| self.state[k] != State::Exited) {
+            let (p, v) = self.state_at(k, t);
+            b.id.push(self.id[k]);
+            b.pos.push(p);
+            b.vel.push(v);
+            b.radius.push(self.radius[k]);
+            b.resting.push(self.state[k] == State::Resting);
+        }
+        let any_resting = b.resting.contains(&true);
+        let view = View {
+            time: t,
+            id: &b.id,
+            pos: &b.pos,
+            vel: &b.vel,
+            radius: &b.radius,
+            resting: if any_resting { &b.resting } else { &[] },
+        };
+        if t >= self.recorder.next_sample() {
+            self.recorder.sample(&view);
+        }
+        if t >= obs.next_sample() {
+            obs.sample(&view);
+        }
+        self.view_buf = b;
+        self.sample_at = f64::INFINITY;
+        let next = self.recorder.next_sample().min(obs.next_sample());
+        // An observer that does not move its schedule past `t` is not sampled again.
+        if next > t && next <= self.stop.time_cap {
+            self.push_sample(next);
+        }
+    }
+
+    fn step_inner<O: Observer + ?Sized>(
+        &mut self,
+        obs: &mut O,
+    ) -> Result<Option<EventRecord>, EventError> {
+        if self.ended.is_some() {
             return Ok(None);
         }
         loop {
             let Some(ev) = self.cal.pop() else {
-                self.finish(self.now);
+                // Every flying particle has an exit event, so an empty calendar means none is.
+                self.finish(self.now, EventStop::Settled, obs);
                 return Ok(None);
             };
             if ev.time > self.stop.time_cap {
-                self.finish(self.stop.time_cap.max(self.now));
+                self.finish(self.stop.time_cap.max(self.now), EventStop::TimeCap, obs);
                 return Ok(None);
             }
             if !self.valid(&ev) {
                 continue;
             }
             self.now = self.now.max(ev.time);
-            let rec = self.process(ev);
+            let rec = self.process(ev, obs);
             self.events += 1;
+            let note = rec.note(&self.id);
+            self.recorder.event(&note);
+            obs.event(&note);
             self.check_stall()?;
             if let Some(max) = self.cfg.max_events
                 && self.events >= max
@@ -430,7 +557,9 @@ impl EventEngine {
                 self.compact_at = (4 * self.pos.len() + 4096).max(2 * self.cal.len());
             }
             if self.active == 0 {
-                self.finish(self.now);
+                self.finish(self.now, EventStop::Settled, obs);
+            } else if obs.stop_requested() || self.recorder.stop_requested() {
+                self.finish(self.now, EventStop::Observer, obs);
             }
             return Ok(Some(rec));
         }
@@ -460,30 +589,43 @@ impl EventEngine {
     fn compact(&mut self) {
         let counter = &self.counter;
         let state = &self.state;
-        self.cal.retain(|e| valid_event(e, counter, state));
+        let sample_at = self.sample_at;
+        self.cal
+            .retain(|e| valid_event(e, counter, state, sample_at));
     }
 
     fn valid(&self, e: &Event) -> bool {
-        valid_event(e, &self.counter, &self.state)
+        valid_event(e, &self.counter, &self.state, self.sample_at)
     }
 
-    fn finish(&mut self, t_end: f64) {
+    /// Ends the run at `t_end` for reason `why`: the flying particles are advanced to it (their
+    /// first passages on the way reported), the recorder's records sorted by time.
+    fn finish<O: Observer + ?Sized>(&mut self, t_end: f64, why: EventStop, obs: &mut O) {
         self.now = self.now.max(t_end);
         for i in 0..self.pos.len() {
             if self.state[i] == State::Active {
-                self.advance(i, self.now);
+                self.advance(i, self.now, obs);
             }
         }
-        self.obs
-            .first_passage
-            .sort_by(|a, b| a.time.total_cmp(&b.time));
-        self.obs.exits.sort_by(|a, b| a.time.total_cmp(&b.time));
-        self.finished = true;
+        self.recorder.sort_by_time();
+        self.ended = Some(why);
     }
 
-    /// Free flight of particle `i` to time `t`, recording a first passage crossed on the way.
+    /// Reports an exit to the recorder and to `obs`.
+    fn report_exit<O: Observer + ?Sized>(&mut self, obs: &mut O, r: ExitRecord) {
+        self.recorder.exit(&r);
+        obs.exit(&r);
+    }
+
+    /// Reports a trapped particle to the recorder and to `obs`.
+    fn report_trapped<O: Observer + ?Sized>(&mut self, obs: &mut O, r: TrappedRecord) {
+        self.recorder.trapped(&r);
+        obs.trapped(&r);
+    }
+
+    /// Free flight of particle `i` to time `t`, reporting a first passage crossed on the way.
     #[inline]
-    fn advance(&mut self, i: usize, t: f64) {
+    fn advance<O: Observer + ?Sized>(&mut self, i: usize, t: f64, obs: &mut O) {
         let dt = t - self.t_local[i];
         if dt <= 0.0 {
             return;
@@ -496,10 +638,12 @@ impl EventEngine {
                 let tau = fall_time(z0 - pz, self.vel[i].z, self.g);
                 if tau <= dt {
                     self.passed[i] = true;
-                    self.obs.first_passage.push(PassageRecord {
+                    let r = PassageRecord {
                         id: self.id[i],
                         time: self.t_local[i] + tau,
-                    });
+                    };
+                    self.recorder.passage(&r);
+                    obs.passage(&r);
                 }
             }
         }

@@ -2,7 +2,7 @@
 //! of one processed event that [`EventEngine::step`](super::EventEngine::step) returns.
 
 use serde::{Deserialize, Serialize};
-use tamis_core::Observations;
+use tamis_core::{EventClass, EventNote, Observations};
 
 /// Counts of processed events by kind.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -53,6 +53,23 @@ pub struct EventOutcome {
     pub sim_time: f64,
     /// Particles still moving in the box at the end.
     pub still_inside: usize,
+    /// Why the run ended.
+    #[serde(default)]
+    pub stop: EventStop,
+}
+
+/// Why a run ended.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum EventStop {
+    /// Every particle has exited or been put to rest (the default: the run's own end).
+    #[default]
+    Settled,
+    /// The next event lay beyond the stop rule's time cap; the particles still flying were
+    /// advanced to it.
+    TimeCap,
+    /// An observer's `stop_requested` turned true after an event; the particles still flying
+    /// were advanced to its time. A run that settles at that same event says `Settled`.
+    Observer,
 }
 
 impl EventOutcome {
@@ -112,4 +129,31 @@ pub struct EventRecord {
     pub restitution: f64,
     /// Whether a particle was put to rest by this event.
     pub rested: bool,
+}
+
+impl EventRecord {
+    /// The engine-neutral note of this event, particles named by id (`id[i]` for index `i`).
+    pub(super) fn note(&self, id: &[u32]) -> EventNote {
+        let class = match self.kind {
+            EventKindRecord::ParticleParticle { i, j } => {
+                EventClass::ParticleParticle { a: id[i], b: id[j] }
+            }
+            EventKindRecord::ParticleGrain { i, k } => EventClass::ParticleGrain {
+                particle: id[i],
+                // Bed indices come from a u32 calendar field.
+                grain: k as u32,
+            },
+            EventKindRecord::Plane { i } => EventClass::Plane { particle: id[i] },
+            EventKindRecord::CellCrossing { i } => EventClass::CellCrossing { particle: id[i] },
+            EventKindRecord::Exit { i } => EventClass::Exit { particle: id[i] },
+            EventKindRecord::Sample => EventClass::Sample,
+        };
+        EventNote {
+            time: self.time,
+            class,
+            approach_speed: self.approach_speed,
+            restitution: self.restitution,
+            rested: self.rested,
+        }
+    }
 }

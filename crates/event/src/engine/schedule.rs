@@ -211,10 +211,11 @@ impl EventEngine {
 }
 
 /// Whether calendar entry `e` still describes the future: its particles are still flying
-/// (or, for a pair partner, at rest) and neither was re-predicted since it was scheduled.
-pub(super) fn valid_event(e: &Event, counter: &[u32], state: &[State]) -> bool {
+/// (or, for a pair partner, at rest) and neither was re-predicted since it was scheduled; a
+/// sample event, if it is the pending one at `sample_at` (an earlier request supersedes it).
+pub(super) fn valid_event(e: &Event, counter: &[u32], state: &[State], sample_at: f64) -> bool {
     match e.kind {
-        EventKind::Sample => true,
+        EventKind::Sample => e.time == sample_at,
         _ => {
             let i = e.i as usize;
             if state[i] != State::Active || counter[i] != e.ci {
