@@ -164,53 +164,36 @@ pub trait Observer {
 /// No observer: every hook inlines to nothing.
 impl Observer for () {}
 
-impl<O: Observer + ?Sized> Observer for &mut O {
-    fn next_sample(&self) -> f64 {
-        (**self).next_sample()
-    }
-    fn sample(&mut self, view: &View<'_>) {
-        (**self).sample(view);
-    }
-    fn passage(&mut self, record: &PassageRecord) {
-        (**self).passage(record);
-    }
-    fn exit(&mut self, record: &ExitRecord) {
-        (**self).exit(record);
-    }
-    fn trapped(&mut self, record: &TrappedRecord) {
-        (**self).trapped(record);
-    }
-    fn event(&mut self, note: &EventNote) {
-        (**self).event(note);
-    }
-    fn stop_requested(&self) -> bool {
-        (**self).stop_requested()
-    }
+/// Forwards every hook to the observer behind a pointer.
+macro_rules! forward {
+    ($($ptr:ty),*) => {$(
+        impl<O: Observer + ?Sized> Observer for $ptr {
+            fn next_sample(&self) -> f64 {
+                (**self).next_sample()
+            }
+            fn sample(&mut self, view: &View<'_>) {
+                (**self).sample(view);
+            }
+            fn passage(&mut self, record: &PassageRecord) {
+                (**self).passage(record);
+            }
+            fn exit(&mut self, record: &ExitRecord) {
+                (**self).exit(record);
+            }
+            fn trapped(&mut self, record: &TrappedRecord) {
+                (**self).trapped(record);
+            }
+            fn event(&mut self, note: &EventNote) {
+                (**self).event(note);
+            }
+            fn stop_requested(&self) -> bool {
+                (**self).stop_requested()
+            }
+        }
+    )*};
 }
 
-impl<O: Observer + ?Sized> Observer for Box<O> {
-    fn next_sample(&self) -> f64 {
-        (**self).next_sample()
-    }
-    fn sample(&mut self, view: &View<'_>) {
-        (**self).sample(view);
-    }
-    fn passage(&mut self, record: &PassageRecord) {
-        (**self).passage(record);
-    }
-    fn exit(&mut self, record: &ExitRecord) {
-        (**self).exit(record);
-    }
-    fn trapped(&mut self, record: &TrappedRecord) {
-        (**self).trapped(record);
-    }
-    fn event(&mut self, note: &EventNote) {
-        (**self).event(note);
-    }
-    fn stop_requested(&self) -> bool {
-        (**self).stop_requested()
-    }
-}
+forward!(&mut O, Box<O>);
 
 /// Both observers, each sampled on its own schedule.
 impl<A: Observer, B: Observer> Observer for (A, B) {

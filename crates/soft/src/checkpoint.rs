@@ -133,16 +133,7 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
         }
         // An engine of the right shape over the snapshot's particles, then every part from the
         // snapshot.
-        let c = &s.cols;
-        let particles = tamis_core::Particles {
-            id: c.id.clone(),
-            pos: c.pos.clone(),
-            vel: c.vel.clone(),
-            omega: I::ROTATION.then(|| c.omega.clone()),
-            radius: c.radius.clone(),
-            mass: c.mass.clone(),
-            material: c.material.clone(),
-        };
+        let particles = s.cols.clone().into_particles(I::ROTATION);
         let system = tamis_core::System {
             domain: s.domain,
             materials: s.materials,

@@ -103,7 +103,12 @@ fn an_observer_sees_every_record_samples_on_its_own_grid_and_changes_nothing() {
     let mut log = Log::new(2.5e-3, usize::MAX);
     let seen = engine().run_with(&mut log).unwrap();
     // It tested something: exits and passages happened.
-    assert!(seen.observations.exits.len() > 10, "{:?} {}", seen.stop, seen.observations.exits.len());
+    assert!(
+        seen.observations.exits.len() > 10,
+        "{:?} {}",
+        seen.stop,
+        seen.observations.exits.len()
+    );
     assert!(!seen.observations.first_passage.is_empty());
     assert_eq!(log.exits, seen.observations.exits);
     assert_eq!(log.passages, seen.observations.first_passage);

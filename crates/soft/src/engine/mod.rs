@@ -31,7 +31,7 @@ use std::time::Instant;
 use tamis_broadphase::{Method, NeighbourSearch, RebuildPolicy, SearchConfig};
 use tamis_contact::{ContactHistory, NormalLaw, PairLaw, TangentialLaw};
 use tamis_core::morton::morton_order;
-use tamis_core::{Bed, DVec3, Domain, MaterialTable, Observations, Observer, Particles, System};
+use tamis_core::{Bed, DVec3, Domain, MaterialTable, Observations, Observer, System};
 use tamis_integrate::{Integrator, State};
 
 pub use forces::CHUNK;
@@ -122,35 +122,7 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
             SearchConfig::new(cfg.skin, if rmax_p > 0.0 { rmax_p } else { 1.0 }),
         )?;
         let policy = search.rebuild_policy();
-        let Particles {
-            id,
-            pos,
-            vel,
-            omega,
-            radius,
-            mass,
-            material,
-        } = particles;
-        let omega = if I::ROTATION {
-            omega.unwrap_or_else(|| vec![DVec3::ZERO; n])
-        } else {
-            Vec::new()
-        };
-        let mut cols = Columns {
-            id,
-            pos,
-            vel,
-            omega,
-            radius,
-            mass,
-            material,
-            acc: vec![DVec3::ZERO; n],
-            alpha: if I::ROTATION {
-                vec![DVec3::ZERO; n]
-            } else {
-                Vec::new()
-            },
-        };
+        let mut cols = Columns::from_particles(particles, I::ROTATION);
         // Store particles in space-filling-curve order so that list partners sit close in
         // memory (the force loop's partner loads are its cache misses). The integrator is
         // fresh, so its state needs no reordering.
@@ -473,16 +445,7 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
         let observations = self.watch.recorder.into_observations();
         let inside = self.cols.len() - observations.trapped.len();
         observations.check_accounting(inside)?;
-        let c = self.cols;
-        let particles = Particles {
-            id: c.id,
-            pos: c.pos,
-            vel: c.vel,
-            omega: I::ROTATION.then_some(c.omega),
-            radius: c.radius,
-            mass: c.mass,
-            material: c.material,
-        };
+        let particles = self.cols.into_particles(I::ROTATION);
         Ok(SoftOutcome {
             observations,
             stop,

@@ -3,7 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 use tamis_core::morton::permuted;
-use tamis_core::{DVec3, Recorder};
+use tamis_core::{DVec3, Particles, Recorder};
 
 /// The mobile particles, struct of arrays in the engine's (Morton) order, with the
 /// accelerations of the last force pass. `omega` and `alpha` are empty without rotation.
@@ -21,6 +21,53 @@ pub(crate) struct Columns {
 }
 
 impl Columns {
+    /// The columns of `p`, with zero accelerations; `omega` and `alpha` only with `rotation`
+    /// (a missing `omega` starts at rest).
+    pub(crate) fn from_particles(p: Particles, rotation: bool) -> Self {
+        let n = p.len();
+        let Particles {
+            id,
+            pos,
+            vel,
+            omega,
+            radius,
+            mass,
+            material,
+        } = p;
+        let (omega, alpha) = if rotation {
+            (
+                omega.unwrap_or_else(|| vec![DVec3::ZERO; n]),
+                vec![DVec3::ZERO; n],
+            )
+        } else {
+            (Vec::new(), Vec::new())
+        };
+        Self {
+            id,
+            pos,
+            vel,
+            omega,
+            radius,
+            mass,
+            material,
+            acc: vec![DVec3::ZERO; n],
+            alpha,
+        }
+    }
+
+    /// The particles, ending the columns.
+    pub(crate) fn into_particles(self, rotation: bool) -> Particles {
+        Particles {
+            id: self.id,
+            pos: self.pos,
+            vel: self.vel,
+            omega: rotation.then_some(self.omega),
+            radius: self.radius,
+            mass: self.mass,
+            material: self.material,
+        }
+    }
+
     pub(crate) fn len(&self) -> usize {
         self.pos.len()
     }
