@@ -1,0 +1,514 @@
+//! [`Scene::build`] in named steps: validate the values, resolve the runtime choices, the
+//! material table, the bed, the particles (blobs or the data file's), the box, the contact
+//! classes, the time step, then the run configuration.
+
+use tamis_analysis::transit;
+use tamis_contact::derive;
+use tamis_core::{Bed, DVec3, Domain, MaterialTable, ObserverConfig, PairProps, Particles, System};
+use tamis_soft::{LawChoice, PairParams, RunChoice, SoftConfig, TangentialChoice};
+
+use super::error::invalid;
+use super::{BedSpec, BuiltScene, PHI_A, Scene, SceneError};
+
+/// The runtime choices, resolved.
+struct Choices {
+    /// Integrate angular velocities.
+    rotation: bool,
+    /// The tangential slot actually used (frictionless when friction is off).
+    tangential: TangentialChoice,
+}
+
+/// The bed, its box, and the mobile particles of a data file.
+struct BedPart {
+    domain: Domain,
+    bed: Bed,
+    file_particles: Option<Particles>,
+    /// Why the bed is not what the scene asked for, if it is not.
+    warning: Option<String>,
+}
+
+/// The mobile particles and what their placement decides.
+struct Placed {
+    particles: Particles,
+    /// Receptacle centre (x, y), m.
+    receptacle_centre: [f64; 2],
+    /// Highest point the box must hold, m.
+    top_needed: f64,
+}
+
+fn check_restitution(what: &str, e: f64) -> Result<(), SceneError> {
+    if !(e > 0.0 && e <= 1.0) {
+        return Err(invalid(what, e, "must lie in (0, 1]"));
+    }
+    Ok(())
+}
+
+fn check_positive(what: &str, v: f64) -> Result<(), SceneError> {
+    if !(v.is_finite() && v > 0.0) {
+        return Err(invalid(what, v, "must be finite and > 0"));
+    }
+    Ok(())
+}
+
+impl Scene {
+    /// Validates the scene and builds the initial state and run settings.
+    ///
+    /// # Errors
+    /// [`SceneError`] naming the first bad value.
+    pub fn build(&self) -> Result<BuiltScene, SceneError> {
+        self.validate()?;
+        let choices = self.resolve_choices();
+        let materials = self.materials()?;
+        let BedPart {
+            domain,
+            bed,
+            file_particles,
+            warning,
+        } = self.bed(choices.rotation)?;
+        if bed.is_empty() {
+            return Err(invalid("bed (sphere count)", 0.0, "the bed has no spheres"));
+        }
+        let bed_top = bed.top().unwrap_or(0.0);
+        let bed_d = 2.0 * bed.radius.iter().sum::<f64>() / bed.len() as f64;
+        let placed = match file_particles {
+            Some(fp) if self.blobs.is_empty() => {
+                Self::file_particles(fp, bed_top, choices.rotation)?
+            }
+            _ => self.blobs(&domain, &bed, bed_top, bed_d, choices.rotation)?,
+        };
+        let particles = placed.particles;
+        let d = particles
+            .radius
+            .iter()
+            .copied()
+            .fold(f64::INFINITY, f64::min)
+            * 2.0;
+        let warnings = warning
+            .into_iter()
+            .chain(Self::trapping_warning(bed_d, particles.max_radius() * 2.0))
+            .collect();
+        let domain = Self::room_above(&domain, placed.top_needed, bed_d)?;
+        let (pg, pp) = self.contact_classes(&particles);
+        let t_c = self.contact_time(&pg, &pp)?;
+        let dt = self.time_step(t_c)?;
+        let config = self.soft_config(dt, d, bed_top, bed_d, &domain)?;
+        let choice = self.run_choice(&choices, pg, pp);
+        let system = System {
+            domain,
+            materials,
+            bed,
+            particles,
+            time: 0.0,
+        };
+        system.validate()?;
+        Ok(BuiltScene {
+            system,
+            choice,
+            config,
+            warnings,
+            bed_diameter: bed_d,
+            particle_diameter: d,
+            bed_top,
+            receptacle_centre: placed.receptacle_centre,
+            t_c,
+        })
+    }
+
+    /// The values that need nothing built: ranges, counts, indices.
+    fn validate(&self) -> Result<(), SceneError> {
+        let c = &self.contact;
+        check_restitution("contact.e_pg", c.e_pg)?;
+        check_restitution("contact.e_pp", c.e_pp)?;
+        check_positive("contact.k_npg (N/m)", c.k_npg)?;
+        check_positive("contact.k_npp (N/m)", c.k_npp)?;
+        if !(c.mu.is_finite() && c.mu >= 0.0) {
+            return Err(invalid("contact.mu", c.mu, "must be finite and >= 0"));
+        }
+        check_positive("dt_divisor", self.dt_divisor)?;
+        if self.threads == 0 {
+            return Err(invalid("threads", 0.0, "must be >= 1"));
+        }
+        self.stop.validate()?;
+        let o = &self.observers;
+        if let Some(z) = o.exit_floor_z.filter(|z| !z.is_finite()) {
+            return Err(invalid(
+                "observers.exit_floor_z (m)",
+                z,
+                "must be finite (or left out: the floor of the box)",
+            ));
+        }
+        check_positive("observers.sample_interval (s)", o.sample_interval)?;
+        check_positive("rest_radius_over_d", self.rest_radius_over_d)?;
+        if self.particle_materials.is_empty() {
+            return Err(invalid(
+                "particle_materials (count)",
+                0.0,
+                "at least one particle material is needed",
+            ));
+        }
+        if self.blobs.len() > 2 {
+            return Err(invalid(
+                "blobs (count)",
+                self.blobs.len() as f64,
+                "one or two blobs",
+            ));
+        }
+        for (k, b) in self.blobs.iter().enumerate() {
+            if b.count < 1 {
+                return Err(invalid(
+                    format!("blobs[{k}].count (N)"),
+                    b.count as f64,
+                    "must be >= 1",
+                ));
+            }
+            check_positive(&format!("blobs[{k}].diameter (m)"), b.diameter)?;
+            if b.material as usize >= self.particle_materials.len() {
+                return Err(invalid(
+                    format!("blobs[{k}].material"),
+                    b.material as f64,
+                    format!(
+                        "must be < {} (particle_materials)",
+                        self.particle_materials.len()
+                    ),
+                ));
+            }
+            if let Some(gap) = b.gap.filter(|g| !g.is_finite()) {
+                return Err(invalid(
+                    format!("blobs[{k}].gap (m)"),
+                    gap,
+                    "must be finite",
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// The runtime choices: rotation (by default exactly when friction is on) and the
+    /// tangential slot (frictionless when friction is off).
+    fn resolve_choices(&self) -> Choices {
+        let fx = &self.effects;
+        Choices {
+            rotation: fx.rotation.unwrap_or(fx.friction),
+            tangential: if fx.friction {
+                self.contact.tangential
+            } else {
+                TangentialChoice::Frictionless
+            },
+        }
+    }
+
+    /// The material table: 0 = bed, 1.. = the particle materials, with the scene's
+    /// restitutions and friction per contact class.
+    fn materials(&self) -> Result<MaterialTable, SceneError> {
+        let c = &self.contact;
+        let mut mats = vec![self.bed_material.clone()];
+        mats.extend(self.particle_materials.iter().cloned());
+        let mut materials = MaterialTable::new(mats, PairProps::smooth(c.e_pp))?;
+        let class = |restitution| PairProps {
+            restitution,
+            tangential_restitution: -1.0,
+            friction: c.mu,
+        };
+        let nm = materials.len() as u16;
+        for a in 1..nm {
+            materials.set_pair(a, 0, class(c.e_pg))?;
+            for b in 1..nm {
+                materials.set_pair(a, b, class(c.e_pp))?;
+            }
+        }
+        Ok(materials)
+    }
+
+    /// The fixed bed and its box (and a data file's mobile particles).
+    fn bed(&self, rotation: bool) -> Result<BedPart, SceneError> {
+        match &self.bed {
+            BedSpec::Powell {
+                diameter,
+                height_over_d,
+                lateral_over_d,
+                dispersion,
+                seed,
+            } => {
+                check_positive("bed.diameter (m)", *diameter)?;
+                check_positive("bed.height_over_d (H/D)", *height_over_d)?;
+                check_positive("bed.lateral_over_d", *lateral_over_d)?;
+                let l = lateral_over_d * diameter;
+                let h = height_over_d * diameter;
+                // `filling` asks for more spheres than fit and lets the ceiling stop the
+                // deposition; the bed depends on the seed and the ceiling only, not on the count.
+                let params = tamis_packing::PowellParams::filling(h, *diameter, (l, l))
+                    .with_dispersion(*dispersion, tamis_packing::Distribution::Uniform)
+                    .with_seed(*seed);
+                let packing = tamis_packing::generate(&params)?;
+                let r = &packing.report;
+                let warning = (r.stop != tamis_packing::StopReason::MaxHeight).then(|| {
+                    format!(
+                        "the Powell bed stopped below H = {h} m ({:?} after {} spheres, top {} m)",
+                        r.stop, r.placed, r.top
+                    )
+                });
+                Ok(BedPart {
+                    domain: packing.domain,
+                    bed: packing.into_bed(0),
+                    file_particles: None,
+                    warning,
+                })
+            }
+            BedSpec::File { path, frozen_type } => {
+                let data = crate::io::lammps::LammpsData::read(path)?;
+                let sys =
+                    data.to_system(*frozen_type, PairProps::smooth(self.contact.e_pg), rotation)?;
+                let mut bed = sys.bed;
+                bed.material.iter_mut().for_each(|m| *m = 0);
+                Ok(BedPart {
+                    domain: sys.domain,
+                    bed,
+                    file_particles: Some(sys.particles),
+                    warning: None,
+                })
+            }
+        }
+    }
+
+    /// A data file's mobile particles (the scene has no blobs), all of the first particle
+    /// material; the receptacle is centred under their mean position.
+    fn file_particles(fp: Particles, bed_top: f64, rotation: bool) -> Result<Placed, SceneError> {
+        if fp.is_empty() {
+            return Err(invalid(
+                "blobs (count)",
+                0.0,
+                "the data file has no mobile particles",
+            ));
+        }
+        let mut particles = Particles::new(rotation);
+        for i in 0..fp.len() {
+            particles.push(fp.id[i], fp.pos[i], fp.vel[i], fp.radius[i], fp.mass[i], 1);
+            if let (Some(w), Some(src)) = (&mut particles.omega, &fp.omega) {
+                *w.last_mut().expect("pushed") = src[i];
+            }
+        }
+        let mean = particles.pos.iter().copied().sum::<DVec3>() / particles.len() as f64;
+        let top_needed = particles.pos.iter().map(|p| p.z).fold(bed_top, f64::max);
+        Ok(Placed {
+            particles,
+            receptacle_centre: [mean.x, mean.y],
+            top_needed,
+        })
+    }
+
+    /// The blobs (one, or two `blob_separation` apart along x), each clear of the bed; ids
+    /// run from 0 through the blobs in order, materials are 1 + the blob's particle material.
+    fn blobs(
+        &self,
+        domain: &Domain,
+        bed: &Bed,
+        bed_top: f64,
+        bed_d: f64,
+        rotation: bool,
+    ) -> Result<Placed, SceneError> {
+        let Some(first) = self.blobs.first() else {
+            return Err(invalid(
+                "blobs (count)",
+                0.0,
+                "a Powell bed needs at least one blob",
+            ));
+        };
+        let box_centre = [
+            domain.lo().x + 0.5 * domain.lengths().x,
+            domain.lo().y + 0.5 * domain.lengths().y,
+        ];
+        let params: Vec<tamis_packing::BlobParams> = self
+            .blobs
+            .iter()
+            .map(|b| {
+                let cxy = b.centre_xy.unwrap_or(box_centre);
+                let mut p = tamis_packing::BlobParams::new(
+                    b.count as usize,
+                    b.diameter,
+                    (cxy[0], cxy[1]),
+                    bed_top + b.gap.unwrap_or(bed_d),
+                );
+                p.seed = b.seed;
+                p
+            })
+            .collect();
+        let blobs = if let [a, b] = &params[..] {
+            let l_sep = self.blob_separation.ok_or_else(|| {
+                invalid(
+                    "blob_separation (l_sep, m)",
+                    f64::NAN,
+                    "required with two blobs",
+                )
+            })?;
+            let (a, b) = tamis_packing::blob_pair(a, b, l_sep)?;
+            vec![a, b]
+        } else {
+            vec![tamis_packing::blob(&params[0])?]
+        };
+        let mut particles = Particles::new(rotation);
+        let mut top_needed = bed_top;
+        let mut next_id = 0u32;
+        for (k, (blob, spec)) in blobs.iter().zip(&self.blobs).enumerate() {
+            let mat = &self.particle_materials[spec.material as usize];
+            let r = 0.5 * spec.diameter;
+            let m = mat.sphere_mass(r);
+            for c in &blob.centers {
+                particles.push(
+                    next_id,
+                    *c,
+                    DVec3::from_array(spec.velocity),
+                    r,
+                    m,
+                    spec.material + 1,
+                );
+                next_id += 1;
+            }
+            clear_of_bed(k, &blob.centers, r, domain, bed, bed_top)?;
+            top_needed = blob
+                .centers
+                .iter()
+                .map(|p| p.z + r)
+                .fold(top_needed, f64::max);
+        }
+        Ok(Placed {
+            particles,
+            receptacle_centre: first.centre_xy.unwrap_or(box_centre),
+            top_needed,
+        })
+    }
+
+    /// The warning when the largest particle can be trapped geometrically (D/d < Φ_a).
+    fn trapping_warning(bed_d: f64, d_max: f64) -> Option<String> {
+        (bed_d / d_max < PHI_A).then(|| {
+            format!(
+                "D/d = {:.3} is below the trapping threshold Phi_a = {PHI_A:.3} (Lominé 2007 eq. (1.9)): particles of d = {d_max:e} m can be trapped by the bed's narrowest necks",
+                bed_d / d_max
+            )
+        })
+    }
+
+    /// The box, with room above the highest particle for bounces: free flight from the
+    /// release height with e <= 1 cannot rise above it, so 2 D of margin is plenty.
+    fn room_above(domain: &Domain, top_needed: f64, bed_d: f64) -> Result<Domain, SceneError> {
+        Ok(domain.with_hi_z((top_needed + 2.0 * bed_d).max(domain.hi().z))?)
+    }
+
+    /// The two contact classes, with reference effective masses from the mean particle mass
+    /// (Lominé 2007 §3.5.3: m_i for particle–grain, m_i/2 for equal particles).
+    fn contact_classes(&self, particles: &Particles) -> (PairParams, PairParams) {
+        let c = &self.contact;
+        let m_mean = particles.mass.iter().sum::<f64>() / particles.len() as f64;
+        let kt = |k_n: f64| c.k_t_over_k_n.map(|f| f * k_n);
+        let pg = PairParams {
+            k_n: c.k_npg,
+            e_n: c.e_pg,
+            k_t: kt(c.k_npg),
+            mu: c.mu,
+            m_ij: m_mean,
+        };
+        let pp = PairParams {
+            k_n: c.k_npp,
+            e_n: c.e_pp,
+            k_t: kt(c.k_npp),
+            mu: c.mu,
+            m_ij: 0.5 * m_mean,
+        };
+        (pg, pp)
+    }
+
+    /// The shortest contact duration t_c of the classes that can touch (the particle–particle
+    /// class only with particle contacts on), s.
+    fn contact_time(&self, pg: &PairParams, pp: &PairParams) -> Result<f64, SceneError> {
+        Ok([(pg, pg.m_ij), (pp, pp.m_ij)]
+            .iter()
+            .filter(|(p, _)| self.effects.particle_contacts || p.k_n == pg.k_n && p.e_n == pg.e_n)
+            .map(|(p, m)| derive::lsd_contact_time(p.e_n, p.k_n, *m))
+            .collect::<Result<Vec<f64>, _>>()?
+            .into_iter()
+            .fold(f64::INFINITY, f64::min))
+    }
+
+    /// The time step: the scene's, or t_c/`dt_divisor` (Lominé 2007 §3.5.3: t_c/100); at most
+    /// t_c/10 either way.
+    fn time_step(&self, t_c: f64) -> Result<f64, SceneError> {
+        let dt = self.dt.unwrap_or(t_c / self.dt_divisor);
+        tamis_integrate::check_time_step(dt, t_c)?;
+        Ok(dt)
+    }
+
+    /// The run settings.
+    fn soft_config(
+        &self,
+        dt: f64,
+        d: f64,
+        bed_top: f64,
+        bed_d: f64,
+        domain: &Domain,
+    ) -> Result<SoftConfig, SceneError> {
+        let skin = self.skin.unwrap_or(0.25 * d);
+        check_positive("skin (m)", skin)?;
+        let o = &self.observers;
+        // H_init is 2 D below the bed top (Lominé 2007 §4.2.2); another depth is h_init with
+        // D scaled by depth/2 (exact: a power-of-two scaling).
+        let passage_z = transit::h_init(bed_top, 0.5 * o.passage_depth_over_d * bed_d);
+        let config = SoftConfig {
+            dt,
+            skin,
+            observers: ObserverConfig {
+                sample_interval: o.sample_interval,
+                passage_z: Some(passage_z),
+                exit_floor_z: o.exit_floor_z.unwrap_or(domain.lo().z),
+            },
+            stop: self.stop,
+            threads: self.threads,
+            rest_check_interval: 1e-3,
+            rest_radius: self.rest_radius_over_d * bed_d,
+            gravity: tamis_core::GRAVITY,
+        };
+        Ok(config)
+    }
+
+    /// The engine choices.
+    fn run_choice(&self, choices: &Choices, pg: PairParams, pp: PairParams) -> RunChoice {
+        RunChoice {
+            laws: LawChoice {
+                normal: self.contact.normal,
+                tangential: choices.tangential,
+            },
+            scheme: self.integrator,
+            rotation: self.effects.rotation,
+            particle_contacts: self.effects.particle_contacts,
+            search: self.search.clone(),
+            pg,
+            pp,
+            conventions: self.contact.conventions,
+        }
+    }
+}
+
+/// Brute-force blob–bed overlap check (it runs once per build).
+fn clear_of_bed(
+    blob: usize,
+    centers: &[DVec3],
+    r: f64,
+    domain: &Domain,
+    bed: &Bed,
+    bed_top: f64,
+) -> Result<(), SceneError> {
+    for c in centers {
+        for g in 0..bed.len() {
+            let dist = domain.delta(*c, bed.pos[g]).length();
+            let overlap = r + bed.radius[g] - dist;
+            if overlap > 0.0 {
+                return Err(SceneError::BlobOverlapsBed {
+                    blob,
+                    z: c.z,
+                    overlap,
+                    grain: g,
+                    bed_top,
+                });
+            }
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,296 @@
+//! The serde-described percolation scene (Lominé 2007 §3.5.3 and chapter 4) and its resolution
+//! into an engine run.
+//!
+//! A [`Scene`] says what to simulate — the bed (Powell packing, or a LAMMPS/LIGGGHTS data
+//! file), one or two blobs, materials, pair laws per contact class, effects, integrator, time
+//! step, observers, stop rule, outputs — and [`Scene::build`] validates it and produces the
+//! initial [`System`], the engine choices and the run settings, plus warnings. Every error
+//! names the value and the bound. [`Scene::thesis_default`] is the thesis's soft-sphere set-up (choices for
+//! the values the thesis leaves unstated are documented in `docs/soft.md`).
+
+mod build;
+mod error;
+
+use serde::{Deserialize, Serialize};
+use tamis_core::{Material, StopRule, System};
+use tamis_integrate::Scheme;
+use tamis_soft::{NormalChoice, RunChoice, SoftConfig, TangentialChoice};
+
+pub use error::SceneError;
+
+/// Geometric trapping threshold Φ_a = (2/√3 − 1)⁻¹ ≈ 6.46 (Lominé 2007 eq. (1.9)): below it a
+/// particle can be too large for the narrowest neck of three touching bed spheres.
+pub const PHI_A: f64 = 6.464101615137754;
+
+/// The fixed bed.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum BedSpec {
+    /// A Powell sequential-deposition packing (Lominé 2007 §3.3).
+    Powell {
+        /// Mean bed-sphere diameter D, m.
+        diameter: f64,
+        /// Bed height H in units of D (thesis: 14).
+        height_over_d: f64,
+        /// Lateral periodic box side in units of D (square base).
+        lateral_over_d: f64,
+        /// Relative size dispersion (thesis 0.20, JSTAT 0.05).
+        dispersion: f64,
+        /// Packing seed.
+        seed: u64,
+    },
+    /// A LAMMPS/LIGGGHTS `atom_style granular` data file: atoms of `frozen_type` form the bed;
+    /// when the scene has no blobs, the file's other atoms are the mobile particles.
+    File {
+        /// Path to the data file.
+        path: String,
+        /// Atom type of the frozen bed (2 in the peer scenes).
+        frozen_type: u32,
+    },
+}
+
+/// One blob of identical particles, released at rest (or with `velocity`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct BlobSpec {
+    /// Number of particles N (≥ 1).
+    pub count: i64,
+    /// Particle diameter d, m.
+    pub diameter: f64,
+    /// Index into [`Scene::particle_materials`].
+    pub material: u16,
+    /// Lateral centre (x, y), m; `None` = the centre of the box.
+    pub centre_xy: Option<[f64; 2]>,
+    /// Gap between the bed top and the blob bottom, m; `None` = one mean bed diameter
+    /// (Lominé 2007 §3.3).
+    pub gap: Option<f64>,
+    /// Initial velocity, m/s.
+    pub velocity: [f64; 3],
+    /// Blob packing seed.
+    pub seed: u64,
+}
+
+/// Contact laws and their per-class parameters (Lominé 2007 §3.5.3).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ContactSpec {
+    /// Normal law.
+    pub normal: NormalChoice,
+    /// Tangential law (ignored, i.e. frictionless, when `effects.friction` is false).
+    pub tangential: TangentialChoice,
+    /// Particle–grain normal stiffness k_npg, N/m.
+    pub k_npg: f64,
+    /// Particle–particle normal stiffness k_npp, N/m.
+    pub k_npp: f64,
+    /// Particle–grain restitution e_pg.
+    pub e_pg: f64,
+    /// Particle–particle restitution e_pp.
+    pub e_pp: f64,
+    /// Coulomb friction coefficient μ (both classes).
+    pub mu: f64,
+    /// Tangential stiffness as a fraction of k_n (`None`: eq. (3.47) with e_t = e_n, i.e. 2/7).
+    pub k_t_over_k_n: Option<f64>,
+    /// Contact conventions on which DEM codes differ (lever arm, tangential spring rotation);
+    /// default the thesis's, `Conventions::LIGGGHTS` to reproduce LIGGGHTS 3.8 exactly.
+    #[serde(default)]
+    pub conventions: tamis_contact::Conventions,
+}
+
+/// Effects switched on or off.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Effects {
+    /// Tangential forces (friction).
+    pub friction: bool,
+    /// Integrate angular velocities (`None`: exactly when friction is on; `Some(true)` needs
+    /// friction, since without it no torque ever acts).
+    pub rotation: Option<bool>,
+    /// Particle–particle contacts (false = tracer mode).
+    pub particle_contacts: bool,
+}
+
+/// What is recorded.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ObserverSpec {
+    /// Interval between moment samples, s.
+    pub sample_interval: f64,
+    /// Depth of the first-passage plane H_init below the bed top, in units of D (Lominé 2007
+    /// §4.2.2: 2).
+    pub passage_depth_over_d: f64,
+    /// Receptacle cell side, m (experiment: 10 mm).
+    pub receptacle_cell: f64,
+    /// Receptacle cells per side (experiment: 20).
+    pub receptacle_cells: usize,
+    /// Height of the exit floor, m: a particle exits when z − r reaches it (Lominé 2007
+    /// §3.4.3); `None` = the floor of the box. The peers' "centre below z = d" is `Some(d/2)`.
+    #[serde(default)]
+    pub exit_floor_z: Option<f64>,
+}
+
+/// Files written by the drivers.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct Outputs {
+    /// Write the summary JSON here.
+    pub summary_json: Option<String>,
+    /// Write the observations (bincode) here.
+    pub observations: Option<String>,
+    /// Write the final state as a LAMMPS data file here.
+    pub final_data: Option<String>,
+}
+
+fn default_rest_radius_over_d() -> f64 {
+    0.5
+}
+
+/// A complete percolation scene.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Scene {
+    /// The fixed bed.
+    pub bed: BedSpec,
+    /// Bed material (density in kg/m³).
+    pub bed_material: Material,
+    /// Particle materials, referenced by [`BlobSpec::material`].
+    pub particle_materials: Vec<Material>,
+    /// One or two blobs; empty = take the mobile particles from the bed's data file.
+    pub blobs: Vec<BlobSpec>,
+    /// Face-to-face gap l_sep between two blobs along x, m (chapter 5).
+    pub blob_separation: Option<f64>,
+    /// Contact laws.
+    pub contact: ContactSpec,
+    /// Effects.
+    pub effects: Effects,
+    /// Integrator (soft engine; one of `tamis_soft::registry::SCHEMES`).
+    pub integrator: Scheme,
+    /// Neighbour-search method (a `tamis_broadphase::Method` key).
+    pub search: String,
+    /// Time step, s (`None`: t_c/`dt_divisor` of the stiffest pair, Lominé 2007 §3.5.3).
+    pub dt: Option<f64>,
+    /// Divisor of the shortest contact time for the default time step (thesis: 100).
+    pub dt_divisor: f64,
+    /// Verlet skin, m (`None`: d/4).
+    pub skin: Option<f64>,
+    /// Observers.
+    pub observers: ObserverSpec,
+    /// Stop rule (`rest_speed` is the event engine's rest threshold per collision).
+    pub stop: StopRule,
+    /// Soft engine's trapping rule: a particle confined within this many bed diameters of
+    /// one position for `stop.rest_time` is trapped (default 0.5: one grain radius, about a
+    /// pore; a wedged grain rolling to and fro in its pocket sweeps up to about D/4).
+    #[serde(default = "default_rest_radius_over_d")]
+    pub rest_radius_over_d: f64,
+    /// Force-loop threads (results do not depend on it).
+    pub threads: usize,
+    /// Output files.
+    pub outputs: Outputs,
+}
+
+/// A validated scene, ready to run.
+#[derive(Debug, Clone)]
+pub struct BuiltScene {
+    /// Initial state.
+    pub system: System,
+    /// Engine choices.
+    pub choice: RunChoice,
+    /// Run settings.
+    pub config: SoftConfig,
+    /// Warnings (e.g. D/d below Φ_a).
+    pub warnings: Vec<String>,
+    /// Mean bed diameter D, m.
+    pub bed_diameter: f64,
+    /// Particle diameter d (first blob or first particle), m.
+    pub particle_diameter: f64,
+    /// Bed top max(z + R), m.
+    pub bed_top: f64,
+    /// Receptacle centre (x, y), m (the first blob's lateral centre).
+    pub receptacle_centre: [f64; 2],
+    /// Shortest contact duration t_c, s.
+    pub t_c: f64,
+}
+
+impl Scene {
+    /// The thesis's soft-sphere set-up (Lominé 2007 §3.5.3, chapter 4), with the unstated
+    /// values fixed as documented in `docs/soft.md`: D = 16 mm glass bed (2500 kg/m³),
+    /// d = 1.6 mm steel particles (7800 kg/m³), D/d = 10, H/D = 14, a 10 D × 10 D periodic
+    /// base, 5 % uniform size dispersion of the bed, N = 1000 particles one D above the bed top,
+    /// k_npg = 2e5 N/m, k_npp = 5e5 N/m, e_pg = 0.84, e_pp = 0.99, LSD normal (with the
+    /// max(0, ·) fix (3.33)) + Cundall–Strack tangential with μ = 0.3 and k_t = 2/7 k_n,
+    /// rotation on, velocity Verlet, dt = t_c/100 of the stiffest pair.
+    pub fn thesis_default() -> Self {
+        let d_bed = 0.016;
+        let d = 0.0016;
+        Self {
+            bed: BedSpec::Powell {
+                diameter: d_bed,
+                height_over_d: 14.0,
+                lateral_over_d: 10.0,
+                dispersion: 0.05,
+                seed: 1,
+            },
+            bed_material: Material::glass(),
+            particle_materials: vec![Material::steel()],
+            blobs: vec![BlobSpec {
+                count: 1000,
+                diameter: d,
+                material: 0,
+                centre_xy: None,
+                gap: None,
+                velocity: [0.0; 3],
+                seed: 2,
+            }],
+            blob_separation: None,
+            contact: ContactSpec {
+                normal: NormalChoice::LsdNoAttraction,
+                tangential: TangentialChoice::CundallStrack,
+                k_npg: 2e5,
+                k_npp: 5e5,
+                e_pg: 0.84,
+                e_pp: 0.99,
+                mu: 0.3,
+                k_t_over_k_n: None,
+                conventions: tamis_contact::Conventions::THESIS,
+            },
+            effects: Effects {
+                friction: true,
+                rotation: None,
+                particle_contacts: true,
+            },
+            integrator: Scheme::VelocityVerletHalf,
+            search: tamis_broadphase::Method::DEFAULT.key().to_string(),
+            dt: None,
+            dt_divisor: 100.0,
+            skin: None,
+            observers: ObserverSpec {
+                sample_interval: 1e-2,
+                passage_depth_over_d: 2.0,
+                receptacle_cell: 0.01,
+                receptacle_cells: 20,
+                exit_floor_z: None,
+            },
+            stop: StopRule {
+                time_cap: 30.0,
+                rest_speed: 1e-3,
+                rest_time: 0.5,
+            },
+            rest_radius_over_d: default_rest_radius_over_d(),
+            threads: 1,
+            outputs: Outputs::default(),
+        }
+    }
+
+    /// Parses a scene from TOML.
+    ///
+    /// # Errors
+    /// [`SceneError::Toml`] with the parser's message (it names the key, and lists the valid
+    /// names of an unknown variant).
+    pub fn from_toml(text: &str) -> Result<Self, SceneError> {
+        Ok(toml::from_str(text)?)
+    }
+
+    /// Renders the scene as TOML.
+    ///
+    /// # Errors
+    /// [`SceneError::TomlWrite`] if serialisation fails.
+    pub fn to_toml(&self) -> Result<String, SceneError> {
+        Ok(toml::to_string(self)?)
+    }
+}
+
+#[cfg(test)]
+mod tests;
