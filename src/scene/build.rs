@@ -1,11 +1,13 @@
 //! [`Scene::build`] in named steps: validate the values, resolve the runtime choices, the
 //! material table, the bed, the particles (blobs or the data file's), the box, the contact
-//! classes, the time step, then the run configuration.
+//! classes, the time step, then the run configuration. Every check the engine would make at
+//! start-up is made here, so a scene that builds runs.
 
 use tamis_analysis::transit;
-use tamis_contact::derive;
+use tamis_broadphase::Method;
+use tamis_contact::{CundallStrack, LinearSpringDashpot, derive};
 use tamis_core::{Bed, DVec3, Domain, MaterialTable, ObserverConfig, PairProps, Particles, System};
-use tamis_soft::{LawChoice, PairParams, RunChoice, SoftConfig, TangentialChoice};
+use tamis_soft::{LawChoice, NormalChoice, PairParams, RunChoice, SoftConfig, TangentialChoice};
 
 use super::error::invalid;
 use super::{BedSpec, BuiltScene, PHI_A, Scene, SceneError};
@@ -54,10 +56,11 @@ impl Scene {
     /// Validates the scene and builds the initial state and run settings.
     ///
     /// # Errors
-    /// [`SceneError`] naming the first bad value.
+    /// [`SceneError`] naming the first bad value, unknown name (with the valid ones) or
+    /// conflicting pair of settings.
     pub fn build(&self) -> Result<BuiltScene, SceneError> {
         self.validate()?;
-        let choices = self.resolve_choices();
+        let choices = self.resolve_choices()?;
         let materials = self.materials()?;
         let BedPart {
             domain,
@@ -88,7 +91,7 @@ impl Scene {
             .chain(Self::trapping_warning(bed_d, particles.max_radius() * 2.0))
             .collect();
         let domain = Self::room_above(&domain, placed.top_needed, bed_d)?;
-        let (pg, pp) = self.contact_classes(&particles);
+        let (pg, pp) = self.contact_classes(&particles)?;
         let t_c = self.contact_time(&pg, &pp)?;
         let dt = self.time_step(t_c)?;
         let config = self.soft_config(dt, d, bed_top, bed_d, &domain)?;
@@ -124,7 +127,13 @@ impl Scene {
         if !(c.mu.is_finite() && c.mu >= 0.0) {
             return Err(invalid("contact.mu", c.mu, "must be finite and >= 0"));
         }
+        if let Some(f) = c.k_t_over_k_n {
+            check_positive("contact.k_t_over_k_n", f)?;
+        }
         check_positive("dt_divisor", self.dt_divisor)?;
+        if let Some(skin) = self.skin {
+            check_positive("skin (m)", skin)?;
+        }
         if self.threads == 0 {
             return Err(invalid("threads", 0.0, "must be >= 1"));
         }
@@ -138,6 +147,13 @@ impl Scene {
             ));
         }
         check_positive("observers.sample_interval (s)", o.sample_interval)?;
+        if !o.passage_depth_over_d.is_finite() {
+            return Err(invalid(
+                "observers.passage_depth_over_d",
+                o.passage_depth_over_d,
+                "must be finite",
+            ));
+        }
         check_positive("rest_radius_over_d", self.rest_radius_over_d)?;
         if self.particle_materials.is_empty() {
             return Err(invalid(
@@ -179,22 +195,66 @@ impl Scene {
                     "must be finite",
                 ));
             }
+            if let Some(v) = b.velocity.into_iter().find(|v| !v.is_finite()) {
+                return Err(invalid(
+                    format!("blobs[{k}].velocity (m/s)"),
+                    v,
+                    "every component must be finite",
+                ));
+            }
         }
         Ok(())
     }
 
-    /// The runtime choices: rotation (by default exactly when friction is on) and the
-    /// tangential slot (frictionless when friction is off).
-    fn resolve_choices(&self) -> Choices {
-        let fx = &self.effects;
-        Choices {
-            rotation: fx.rotation.unwrap_or(fx.friction),
-            tangential: if fx.friction {
-                self.contact.tangential
-            } else {
-                TangentialChoice::Frictionless
-            },
+    /// The runtime choices the soft engine's registry (`tamis_soft::with_engine`) would
+    /// otherwise reject only after the bed is built: the search method key, the integrator,
+    /// the law slots and the effects that need each other.
+    fn resolve_choices(&self) -> Result<Choices, SceneError> {
+        if Method::from_key(&self.search).is_none() {
+            return Err(SceneError::UnknownName {
+                what: "search".into(),
+                value: self.search.clone(),
+                valid: Method::ALL
+                    .iter()
+                    .map(|m| m.key())
+                    .collect::<Vec<_>>()
+                    .join(", "),
+            });
         }
+        let schemes = tamis_soft::registry::SCHEMES;
+        if !schemes.contains(&self.integrator) {
+            return Err(SceneError::UnknownName {
+                what: "integrator (the soft engine's registry)".into(),
+                value: format!("{:?}", self.integrator),
+                valid: schemes.map(|s| format!("{s:?}")).join(", "),
+            });
+        }
+        let fx = &self.effects;
+        if fx.friction && self.contact.tangential == TangentialChoice::Frictionless {
+            return Err(SceneError::Conflict {
+                what: "effects.friction = true with contact.tangential = Frictionless".into(),
+                reason: "friction needs a tangential law with a Coulomb cap (CundallStrack), \
+                         or set effects.friction = false"
+                    .into(),
+            });
+        }
+        let tangential = if fx.friction {
+            self.contact.tangential
+        } else {
+            TangentialChoice::Frictionless
+        };
+        if fx.rotation == Some(true) && tangential == TangentialChoice::Frictionless {
+            return Err(SceneError::Conflict {
+                what: "effects.rotation = true without friction".into(),
+                reason: "no torque would ever act: leave effects.rotation unset or false, or \
+                         switch effects.friction on"
+                    .into(),
+            });
+        }
+        Ok(Choices {
+            rotation: fx.rotation.unwrap_or(fx.friction),
+            tangential,
+        })
     }
 
     /// The material table: 0 = bed, 1.. = the particle materials, with the scene's
@@ -394,8 +454,13 @@ impl Scene {
     }
 
     /// The two contact classes, with reference effective masses from the mean particle mass
-    /// (Lominé 2007 §3.5.3: m_i for particle–grain, m_i/2 for equal particles).
-    fn contact_classes(&self, particles: &Particles) -> (PairParams, PairParams) {
+    /// (Lominé 2007 §3.5.3: m_i for particle–grain, m_i/2 for equal particles), and their
+    /// laws derived as the soft engine's registry derives them, so a bad combination fails
+    /// here.
+    fn contact_classes(
+        &self,
+        particles: &Particles,
+    ) -> Result<(PairParams, PairParams), SceneError> {
         let c = &self.contact;
         let m_mean = particles.mass.iter().sum::<f64>() / particles.len() as f64;
         let kt = |k_n: f64| c.k_t_over_k_n.map(|f| f * k_n);
@@ -413,7 +478,32 @@ impl Scene {
             mu: c.mu,
             m_ij: 0.5 * m_mean,
         };
-        (pg, pp)
+        for p in [&pg, &pp] {
+            self.check_laws(p)?;
+        }
+        Ok((pg, pp))
+    }
+
+    /// Derives the class's laws (the registry's derivations: exact restitution targeting, k_t
+    /// from eq. (3.47) unless given) only to surface their errors at build time.
+    fn check_laws(&self, p: &PairParams) -> Result<(), SceneError> {
+        let t = derive::Targeting::Exact;
+        match self.contact.normal {
+            NormalChoice::Lsd => {
+                LinearSpringDashpot::<false>::from_restitution(p.e_n, p.k_n, p.m_ij, t)?;
+            }
+            NormalChoice::LsdNoAttraction => {
+                LinearSpringDashpot::<true>::from_restitution(p.e_n, p.k_n, p.m_ij, t)?;
+            }
+        }
+        if self.effects.friction && self.contact.tangential == TangentialChoice::CundallStrack {
+            let k_t = match p.k_t {
+                Some(k) => k,
+                None => derive::tangential_stiffness(p.k_n, p.e_n, p.e_n)?,
+            };
+            CundallStrack::new(k_t, p.mu)?;
+        }
+        Ok(())
     }
 
     /// The shortest contact duration t_c of the classes that can touch (the particle–particle
@@ -465,6 +555,8 @@ impl Scene {
             rest_radius: self.rest_radius_over_d * bed_d,
             gravity: tamis_core::GRAVITY,
         };
+        // The engine's own check, in case it asks more than the scene's checks above.
+        config.validate()?;
         Ok(config)
     }
 

@@ -16,6 +16,24 @@ pub enum SceneError {
         /// The bound.
         bound: String,
     },
+    /// A name (search method, integrator…) that is not one of the valid ones.
+    #[error("{what} = {value:?} is not known; valid: {valid}")]
+    UnknownName {
+        /// The parameter.
+        what: String,
+        /// The name given.
+        value: String,
+        /// The valid names, comma-separated.
+        valid: String,
+    },
+    /// Two settings that cannot go together.
+    #[error("{what}: {reason}")]
+    Conflict {
+        /// The settings involved.
+        what: String,
+        /// Why they conflict, and what to change.
+        reason: String,
+    },
     /// The blob overlaps the bed.
     #[error(
         "blob {blob} overlaps the bed: particle at z = {z:.6} m is {overlap:.3e} m inside bed sphere {grain} (blob bottom must clear the bed top {bed_top:.6} m)"
@@ -50,6 +68,9 @@ pub enum SceneError {
     /// The contact-law derivations rejected a parameter.
     #[error("contact: {0}")]
     Contact(#[from] tamis_contact::ContactError),
+    /// The soft engine refused its run settings.
+    #[error("soft engine settings: {0}")]
+    SoftSettings(#[from] tamis_soft::SoftError),
     /// The time step is too large for the contact time (or not positive).
     #[error("time step: {0}")]
     TimeStep(#[from] tamis_integrate::IntegrateError),

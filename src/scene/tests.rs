@@ -113,3 +113,105 @@ fn large_particles_warn_about_trapping() {
         b.warnings
     );
 }
+
+/// A scene whose bed cannot be built: a check that fires on it ran before the bed.
+fn with_missing_bed_file(mut s: Scene) -> Scene {
+    s.bed = BedSpec::File {
+        path: "no/such/file.data".into(),
+        frozen_type: 2,
+    };
+    s
+}
+
+#[test]
+fn an_unknown_search_method_is_refused_before_the_bed_with_the_valid_keys() {
+    let mut s = with_missing_bed_file(small());
+    s.search = "nope".into();
+    let e = s.build().unwrap_err();
+    assert!(matches!(e, SceneError::UnknownName { .. }), "{e}");
+    let e = e.to_string();
+    assert!(e.contains("search") && e.contains("\"nope\""), "{e}");
+    for m in tamis_broadphase::Method::ALL {
+        assert!(e.contains(m.key()), "{e} lacks {}", m.key());
+    }
+}
+
+#[test]
+fn an_integrator_outside_the_soft_registry_is_refused_with_the_valid_ones() {
+    let mut s = with_missing_bed_file(small());
+    s.integrator = Scheme::Gear6;
+    let e = s.build().unwrap_err().to_string();
+    assert!(e.contains("integrator") && e.contains("Gear6"), "{e}");
+    for k in tamis_soft::registry::SCHEMES {
+        assert!(e.contains(&format!("{k:?}")), "{e} lacks {k:?}");
+    }
+    // A name that is no scheme at all fails in the TOML, which lists every scheme.
+    let t = small()
+        .to_toml()
+        .unwrap()
+        .replace("\"VelocityVerletHalf\"", "\"Leapfrog\"");
+    let e = Scene::from_toml(&t).unwrap_err();
+    assert!(matches!(e, SceneError::Toml(_)), "{e}");
+    let e = e.to_string();
+    assert!(e.contains("Leapfrog") && e.contains("Gear4"), "{e}");
+}
+
+#[test]
+fn rotation_without_friction_and_friction_without_a_friction_law_are_refused() {
+    let mut s = with_missing_bed_file(small());
+    s.effects.friction = false;
+    s.effects.rotation = Some(true);
+    let e = s.build().unwrap_err();
+    assert!(matches!(e, SceneError::Conflict { .. }), "{e}");
+    assert!(e.to_string().contains("rotation"), "{e}");
+    let mut s = with_missing_bed_file(small());
+    s.contact.tangential = TangentialChoice::Frictionless;
+    let e = s.build().unwrap_err().to_string();
+    assert!(e.contains("friction") && e.contains("CundallStrack"), "{e}");
+    // Each accepted combination builds (friction forces without spin included).
+    for (friction, rotation) in [(true, None), (true, Some(false)), (true, Some(true))] {
+        let mut s = small();
+        s.effects.friction = friction;
+        s.effects.rotation = rotation;
+        s.build().unwrap();
+    }
+    let mut s = small();
+    s.effects.friction = false;
+    s.contact.tangential = TangentialChoice::Frictionless;
+    assert_eq!(
+        s.build().unwrap().choice.laws.tangential,
+        TangentialChoice::Frictionless
+    );
+}
+
+#[test]
+fn bad_law_parameters_fail_at_build_time() {
+    let mut s = with_missing_bed_file(small());
+    s.contact.k_t_over_k_n = Some(-0.5);
+    let e = s.build().unwrap_err().to_string();
+    assert!(e.contains("k_t_over_k_n") && e.contains("-0.5"), "{e}");
+    let mut s = with_missing_bed_file(small());
+    s.skin = Some(0.0);
+    assert!(s.build().unwrap_err().to_string().contains("skin"));
+    let mut s = with_missing_bed_file(small());
+    s.blobs[0].velocity = [0.0, f64::NAN, 0.0];
+    assert!(s.build().unwrap_err().to_string().contains("velocity"));
+}
+
+/// What the registry (`tamis_soft::with_engine`) accepts is what `build` accepts: every search
+/// method and every soft integrator of a built scene starts and takes a step.
+#[test]
+fn every_choice_that_builds_also_starts() {
+    let mut s = small();
+    s.blobs[0].count = 8;
+    for m in tamis_broadphase::Method::ALL {
+        for scheme in tamis_soft::registry::SCHEMES {
+            s.search = m.key().into();
+            s.integrator = scheme;
+            let b = s.build().unwrap();
+            let (out, _) = crate::percolation::run_soft_steps(&b, 1)
+                .unwrap_or_else(|e| panic!("{} + {scheme:?}: {e}", m.key()));
+            assert_eq!(out.stats.steps, 1);
+        }
+    }
+}
