@@ -7,13 +7,15 @@
 //! ```
 //!
 //! Without flags it runs `Scene::thesis_default()` (1,000 steel particles, D/d = 10,
-//! H/D = 14). Progress goes to stderr; the last line of stdout is one JSON object with the
-//! summary (`released`, `exited`, `trapped`, `mean_transit_time_s`, `stationary_velocity_m_s`,
-//! `d_perp_m2_s`, `d_par_m2_s`, `steps`, `wall_s`, `ns_per_particle_step`, …).
+//! H/D = 14). The engine is the scene's (`engine = "soft"` unless the scene file or `--engine`
+//! says otherwise; `--steps` applies to the soft engine only). Progress goes to stderr; the
+//! last line of stdout is one JSON object with the summary (`released`, `exited`, `trapped`,
+//! `mean_transit_time_s`, `stationary_velocity_m_s`, `d_perp_m2_s`, `d_par_m2_s`, `steps`,
+//! `wall_s`, `ns_per_particle_step`, …).
 
 use std::process::ExitCode;
 
-use tamis::scene::{BedSpec, Scene};
+use tamis::scene::{BedSpec, EngineKind, Scene};
 
 fn usage() -> &'static str {
     "usage: percolation [--particles N] [--ratio D/d] [--epg e] [--epp e] [--height H/D] [--seed S] [--engine soft|event] [--threads T] [--scene FILE.toml] [--print-scene] [--data FILE.data (peer scene)] [--steps S]"
@@ -21,7 +23,6 @@ fn usage() -> &'static str {
 
 struct Args {
     scene: Scene,
-    engine: String,
     print: bool,
     steps: Option<u64>,
 }
@@ -29,7 +30,7 @@ struct Args {
 fn parse_args() -> Result<Args, String> {
     let mut scene = Scene::thesis_default();
     let mut steps = None;
-    let mut engine = "soft".to_string();
+    let mut engine = None;
     let mut print = false;
     let args: Vec<String> = std::env::args().skip(1).collect();
     let mut i = 0;
@@ -81,12 +82,7 @@ fn parse_args() -> Result<Args, String> {
                 let s = v
                     .parse::<u64>()
                     .map_err(|_| format!("--seed = {v:?} is not an integer"))?;
-                if let BedSpec::Powell { seed, .. } = &mut scene.bed {
-                    *seed = s;
-                }
-                for (k, b) in scene.blobs.iter_mut().enumerate() {
-                    b.seed = s.wrapping_mul(1_000_003).wrapping_add(k as u64 + 1);
-                }
+                scene.reseed(s);
             }
             "--threads" => {
                 let v = value(&mut i, &a)?;
@@ -94,7 +90,9 @@ fn parse_args() -> Result<Args, String> {
                     .parse()
                     .map_err(|_| format!("--threads = {v:?} is not an integer"))?;
             }
-            "--engine" => engine = value(&mut i, &a)?,
+            "--engine" => {
+                engine = Some(EngineKind::from_key(&value(&mut i, &a)?).map_err(|e| e.to_string())?)
+            }
             "--data" => {
                 let path = value(&mut i, &a)?;
                 let threads = scene.threads;
@@ -114,9 +112,15 @@ fn parse_args() -> Result<Args, String> {
         }
         i += 1;
     }
+    // After the loop, so that a later --scene or --data does not undo it.
+    if let Some(e) = engine {
+        scene.engine = e;
+    }
+    if steps.is_some() && scene.engine != EngineKind::Soft {
+        return Err("--steps applies to the soft engine only".into());
+    }
     Ok(Args {
         scene,
-        engine,
         print,
         steps,
     })
@@ -125,7 +129,6 @@ fn parse_args() -> Result<Args, String> {
 fn main() -> ExitCode {
     let Args {
         scene,
-        engine,
         print,
         steps,
     } = match parse_args() {
@@ -164,27 +167,19 @@ fn main() -> ExitCode {
         built.t_c,
         t0.elapsed().as_secs_f64()
     );
-    let summary = match engine.as_str() {
-        "soft" => match match steps {
-            Some(n) => tamis::percolation::run_soft_steps(&built, n),
-            None => tamis::percolation::run_soft_progress(&built, true),
-        } {
-            Ok((_, s)) => s,
-            Err(e) => {
-                eprintln!("run: {e}");
-                return ExitCode::FAILURE;
-            }
-        },
-        "event" => match tamis::percolation::run_event(&built) {
-            Ok(s) => s,
-            Err(e) => {
-                eprintln!("run: {e}");
-                return ExitCode::FAILURE;
-            }
-        },
-        other => {
-            eprintln!("--engine = {other:?}: use soft or event");
-            return ExitCode::from(2);
+    let summary = match steps {
+        Some(n) => tamis::percolation::run_soft_steps(&built, n)
+            .map(|(_, s)| s)
+            .map_err(|e| e.to_string()),
+        None => tamis::percolation::run_progress(&built, true)
+            .map(|(_, s)| s)
+            .map_err(|e| e.to_string()),
+    };
+    let summary = match summary {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("run: {e}");
+            return ExitCode::FAILURE;
         }
     };
     for n in &summary.notes {

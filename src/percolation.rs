@@ -1,12 +1,96 @@
-//! The percolation experiment driver: run a [`BuiltScene`] with an engine and summarise the
-//! observations with `tamis-analysis` (transit time, stationary velocity, dispersion).
+//! The percolation experiment driver: run a [`BuiltScene`] on the engine its scene names
+//! ([`run`], or [`BuiltScene::run`]) and summarise the observations with `tamis-analysis`
+//! (transit time, stationary velocity, dispersion).
+//!
+//! The soft engine runs the scene's [`RunChoice`](tamis_soft::RunChoice) and
+//! [`SoftConfig`](tamis_soft::SoftConfig); the event engine ([`event_engine`], the one place
+//! a built scene becomes an `EventEngine`) runs the same system with the scene's
+//! [`EventConfig`](tamis_event::EventConfig), observers and stop rule.
 
 use serde::{Deserialize, Serialize};
 use tamis_analysis::window::WindowOptions;
 use tamis_core::Observations;
+use tamis_event::{EventEngine, EventError, EventOutcome};
 use tamis_soft::{RunStats, SoftError, SoftOutcome};
+use thiserror::Error;
 
-use crate::scene::BuiltScene;
+use crate::scene::{BuiltScene, EngineKind};
+
+/// Why a run failed, by engine.
+#[derive(Debug, Error)]
+pub enum RunError {
+    /// The soft-sphere engine failed.
+    #[error("soft engine: {0}")]
+    Soft(#[from] SoftError),
+    /// The event-driven engine failed.
+    #[error("event engine: {0}")]
+    Event(#[from] EventError),
+}
+
+/// What the engine returned.
+#[derive(Debug, Clone)]
+pub enum Outcome {
+    /// The soft-sphere engine's outcome (boxed: it carries the final system and run statistics,
+    /// several times the event outcome's size).
+    Soft(Box<SoftOutcome>),
+    /// The event-driven engine's outcome.
+    Event(EventOutcome),
+}
+
+impl Outcome {
+    /// The records of the run.
+    pub fn observations(&self) -> &Observations {
+        match self {
+            Outcome::Soft(o) => &o.observations,
+            Outcome::Event(o) => &o.observations,
+        }
+    }
+
+    /// The records of the run, ending the outcome.
+    pub fn into_observations(self) -> Observations {
+        match self {
+            Outcome::Soft(o) => o.observations,
+            Outcome::Event(o) => o.observations,
+        }
+    }
+
+    /// Particles neither exited nor trapped at the end.
+    pub fn still_inside(&self) -> usize {
+        match self {
+            Outcome::Soft(o) => soft_inside(o),
+            Outcome::Event(o) => o.still_inside,
+        }
+    }
+
+    /// Time steps (soft engine) or processed events (event engine).
+    pub fn work(&self) -> u64 {
+        match self {
+            Outcome::Soft(o) => o.stats.steps,
+            Outcome::Event(o) => o.events,
+        }
+    }
+
+    /// Wall time of the run (stepping only), s.
+    pub fn wall_s(&self) -> f64 {
+        match self {
+            Outcome::Soft(o) => o.stats.wall(),
+            Outcome::Event(o) => o.wall_s,
+        }
+    }
+
+    /// Simulated time at the end, s.
+    pub fn sim_time(&self) -> f64 {
+        match self {
+            Outcome::Soft(o) => o.system.time,
+            Outcome::Event(o) => o.sim_time,
+        }
+    }
+}
+
+/// Particles of a soft run still moving in the box: the engine keeps trapped particles.
+fn soft_inside(out: &SoftOutcome) -> usize {
+    out.system.particles.len() - out.observations.trapped.len()
+}
 
 /// The experiment's summary: the main job prints it as its last line (JSON).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -226,7 +310,7 @@ pub fn run_soft_progress(
 /// The soft engine's outcome with its summary (the particles still inside and not trapped
 /// count as `inside`).
 fn summarise_soft(built: &BuiltScene, out: SoftOutcome) -> (SoftOutcome, Summary) {
-    let inside = out.system.particles.len() - out.observations.trapped.len();
+    let inside = soft_inside(&out);
     let s = analyse(
         "soft",
         built,
@@ -248,27 +332,39 @@ pub fn run_soft(built: &BuiltScene) -> Result<(SoftOutcome, Summary), SoftError>
     run_soft_progress(built, false)
 }
 
-/// Runs a built scene with the event-driven engine (`tamis-event`, inelastic hard spheres,
-/// restitutions from the scene's material table, default event settings) and summarises it.
-/// `steps` counts processed events and `ns_per_particle_step` is wall time per event.
+/// The event-driven engine for a built scene: its system with rotation off, its
+/// [`BuiltScene::event`] settings, observers and stop rule. Rotation and friction are dropped
+/// because the event engine runs the smooth inelastic hard spheres of the thesis's production
+/// ED (Lominé 2007 §3.4): restitutions come from the material table, nothing tangential.
 ///
 /// # Errors
-/// The event engine's error, as text.
-pub fn run_event(built: &BuiltScene) -> Result<Summary, String> {
+/// [`EventError`] from `EventEngine::new` (e.g. an initial overlap).
+pub fn event_engine(built: &BuiltScene) -> Result<EventEngine, EventError> {
     let mut system = built.system.clone();
     system.particles.set_rotation(false);
-    let cfg = tamis_event::EventConfig::default();
-    let mut engine =
-        tamis_event::EventEngine::new(system, cfg, built.config.observers, built.config.stop)
-            .map_err(|e| format!("event engine: {e}"))?;
-    let out = engine.run().map_err(|e| format!("event engine: {e}"))?;
+    EventEngine::new(
+        system,
+        built.event,
+        built.config.observers,
+        built.config.stop,
+    )
+}
+
+/// Runs a built scene with the event-driven engine ([`event_engine`]) to its stop rule and
+/// summarises it. `steps` counts processed events and `ns_per_particle_step` is wall time per
+/// event.
+///
+/// # Errors
+/// [`EventError`] from the engine (a stall, the event budget, an initial overlap…).
+pub fn run_event(built: &BuiltScene) -> Result<(EventOutcome, Summary), EventError> {
+    let out = event_engine(built)?.run()?;
     let stats = RunStats {
         steps: out.events,
         particle_steps: out.events,
         t_forces: out.wall_s,
         ..RunStats::default()
     };
-    Ok(analyse(
+    let summary = analyse(
         "event",
         built,
         &out.observations,
@@ -277,7 +373,35 @@ pub fn run_event(built: &BuiltScene) -> Result<Summary, String> {
         &stats,
         0.0,
         out.sim_time,
-    ))
+    );
+    Ok((out, summary))
+}
+
+/// Runs a built scene on its engine ([`BuiltScene::engine`]) to its stop rule and summarises
+/// it; with `progress`, the soft engine prints a progress line to stderr every 0.1 s of
+/// simulated time.
+///
+/// # Errors
+/// [`RunError`] from the engine.
+pub fn run_progress(built: &BuiltScene, progress: bool) -> Result<(Outcome, Summary), RunError> {
+    Ok(match built.engine {
+        EngineKind::Soft => {
+            let (out, s) = run_soft_progress(built, progress)?;
+            (Outcome::Soft(Box::new(out)), s)
+        }
+        EngineKind::Event => {
+            let (out, s) = run_event(built)?;
+            (Outcome::Event(out), s)
+        }
+    })
+}
+
+/// Runs a built scene on its engine to its stop rule and summarises it.
+///
+/// # Errors
+/// [`RunError`] from the engine.
+pub fn run(built: &BuiltScene) -> Result<(Outcome, Summary), RunError> {
+    run_progress(built, false)
 }
 
 /// Runs a built scene for at most `steps` time steps (or to its stop rule) and summarises it:

@@ -282,23 +282,15 @@ pub fn run_soft(built: &BuiltScene) -> Result<Arrivals, PeerError> {
 }
 
 /// Runs a built scene in the event-driven engine (hard spheres, no friction, no rotation,
-/// instantaneous contacts) and returns its arrivals.
+/// instantaneous contacts; the scene's `[event]` settings, see
+/// [`crate::percolation::event_engine`]) and returns its arrivals.
 ///
 /// # Errors
 /// [`PeerError::Case`] with the engine's message.
 pub fn run_event(built: &BuiltScene) -> Result<Arrivals, PeerError> {
-    let mut system = built.system.clone();
-    system.particles.set_rotation(false);
-    let n = system.particles.len();
-    let mut engine = tamis_event::EventEngine::new(
-        system,
-        tamis_event::EventConfig::default(),
-        built.config.observers,
-        built.config.stop,
-    )
-    .map_err(|e| PeerError::Case(format!("event engine: {e}")))?;
-    let out = engine
-        .run()
+    let n = built.system.particles.len();
+    let out = crate::percolation::event_engine(built)
+        .and_then(|mut engine| engine.run())
         .map_err(|e| PeerError::Case(format!("event engine: {e}")))?;
     let times: Vec<(u32, f64)> = out
         .observations

@@ -1,16 +1,18 @@
 //! [`Scene::build`] in named steps: validate the values, resolve the runtime choices, the
 //! material table, the bed, the particles (blobs or the data file's), the box, the contact
-//! classes, the time step, then the run configuration. Every check the engine would make at
-//! start-up is made here, so a scene that builds runs.
+//! classes, the time step, then the soft engine's run configuration and the event engine's.
+//! Every check the soft engine would make at start-up is made here, so a scene that builds
+//! runs.
 
 use tamis_analysis::transit;
 use tamis_broadphase::Method;
 use tamis_contact::{CundallStrack, LinearSpringDashpot, derive};
 use tamis_core::{Bed, DVec3, Domain, MaterialTable, ObserverConfig, PairProps, Particles, System};
+use tamis_event::{EventConfig, RestRule};
 use tamis_soft::{LawChoice, NormalChoice, PairParams, RunChoice, SoftConfig, TangentialChoice};
 
 use super::error::invalid;
-use super::{BedSpec, BuiltScene, PHI_A, Scene, SceneError};
+use super::{BedSpec, BuiltScene, EVENT_BUDGET_FLOOR, PHI_A, Scene, SceneError};
 
 /// The runtime choices, resolved.
 struct Choices {
@@ -36,6 +38,8 @@ struct Placed {
     receptacle_centre: [f64; 2],
     /// Highest point the box must hold, m.
     top_needed: f64,
+    /// Particle ids of each blob.
+    blob_ids: Vec<std::ops::Range<u32>>,
 }
 
 fn check_restitution(what: &str, e: f64) -> Result<(), SceneError> {
@@ -53,7 +57,7 @@ fn check_positive(what: &str, v: f64) -> Result<(), SceneError> {
 }
 
 impl Scene {
-    /// Validates the scene and builds the initial state and run settings.
+    /// Validates the scene and builds the initial state and the settings of both engines.
     ///
     /// # Errors
     /// [`SceneError`] naming the first bad value, unknown name (with the valid ones) or
@@ -96,6 +100,7 @@ impl Scene {
         let dt = self.time_step(t_c)?;
         let config = self.soft_config(dt, d, bed_top, bed_d, &domain)?;
         let choice = self.run_choice(&choices, pg, pp);
+        let event = self.event_config(particles.len());
         let system = System {
             domain,
             materials,
@@ -106,13 +111,16 @@ impl Scene {
         system.validate()?;
         Ok(BuiltScene {
             system,
+            engine: self.engine,
             choice,
             config,
+            event,
             warnings,
             bed_diameter: bed_d,
             particle_diameter: d,
             bed_top,
             receptacle_centre: placed.receptacle_centre,
+            blob_ids: placed.blob_ids,
             t_c,
         })
     }
@@ -134,6 +142,7 @@ impl Scene {
         if let Some(skin) = self.skin {
             check_positive("skin (m)", skin)?;
         }
+        check_positive("gravity (m/s^2)", self.gravity)?;
         if self.threads == 0 {
             return Err(invalid("threads", 0.0, "must be >= 1"));
         }
@@ -155,6 +164,7 @@ impl Scene {
             ));
         }
         check_positive("rest_radius_over_d", self.rest_radius_over_d)?;
+        self.validate_event()?;
         if self.particle_materials.is_empty() {
             return Err(invalid(
                 "particle_materials (count)",
@@ -202,6 +212,33 @@ impl Scene {
                     "every component must be finite",
                 ));
             }
+        }
+        Ok(())
+    }
+
+    /// The `[event]` values, checked as `EventEngine::new` would.
+    fn validate_event(&self) -> Result<(), SceneError> {
+        let e = &self.event;
+        if !(e.t_c.is_finite() && e.t_c >= 0.0) {
+            return Err(invalid(
+                "event.t_c (s)",
+                e.t_c,
+                "must be finite and >= 0 (0 disables the TC model)",
+            ));
+        }
+        if e.rest_collisions == Some(0) {
+            return Err(invalid(
+                "event.rest_collisions",
+                0.0,
+                "must be >= 1 (or left out: no rest rule)",
+            ));
+        }
+        if e.max_events_per_particle == Some(0) {
+            return Err(invalid(
+                "event.max_events_per_particle",
+                0.0,
+                "must be >= 1 (or left out: no budget)",
+            ));
         }
         Ok(())
     }
@@ -353,6 +390,7 @@ impl Scene {
             particles,
             receptacle_centre: [mean.x, mean.y],
             top_needed,
+            blob_ids: Vec::new(),
         })
     }
 
@@ -408,7 +446,9 @@ impl Scene {
         let mut particles = Particles::new(rotation);
         let mut top_needed = bed_top;
         let mut next_id = 0u32;
+        let mut blob_ids = Vec::with_capacity(blobs.len());
         for (k, (blob, spec)) in blobs.iter().zip(&self.blobs).enumerate() {
+            let start = next_id;
             let mat = &self.particle_materials[spec.material as usize];
             let r = 0.5 * spec.diameter;
             let m = mat.sphere_mass(r);
@@ -423,6 +463,7 @@ impl Scene {
                 );
                 next_id += 1;
             }
+            blob_ids.push(start..next_id);
             clear_of_bed(k, &blob.centers, r, domain, bed, bed_top)?;
             top_needed = blob
                 .centers
@@ -434,6 +475,7 @@ impl Scene {
             particles,
             receptacle_centre: first.centre_xy.unwrap_or(box_centre),
             top_needed,
+            blob_ids,
         })
     }
 
@@ -526,7 +568,7 @@ impl Scene {
         Ok(dt)
     }
 
-    /// The run settings.
+    /// The soft engine's run settings; the observers and stop rule serve both engines.
     fn soft_config(
         &self,
         dt: f64,
@@ -553,14 +595,14 @@ impl Scene {
             threads: self.threads,
             rest_check_interval: 1e-3,
             rest_radius: self.rest_radius_over_d * bed_d,
-            gravity: tamis_core::GRAVITY,
+            gravity: DVec3::new(0.0, 0.0, -self.gravity),
         };
         // The engine's own check, in case it asks more than the scene's checks above.
         config.validate()?;
         Ok(config)
     }
 
-    /// The engine choices.
+    /// The soft engine's choices.
     fn run_choice(&self, choices: &Choices, pg: PairParams, pp: PairParams) -> RunChoice {
         RunChoice {
             laws: LawChoice {
@@ -574,6 +616,27 @@ impl Scene {
             pg,
             pp,
             conventions: self.contact.conventions,
+        }
+    }
+
+    /// The event engine's settings from `[event]`, the scene's gravity and the budget for
+    /// `released` particles. Rotation is off: the thesis's production ED runs smooth hard
+    /// spheres (Lominé 2007 §3.4).
+    fn event_config(&self, released: usize) -> EventConfig {
+        let e = &self.event;
+        EventConfig {
+            root_method: e.root_method,
+            rotation: false,
+            t_c: e.t_c,
+            tc_pair_rule: e.tc_pair_rule,
+            periodic_pairs: e.periodic_pairs,
+            gravity: self.gravity,
+            rest: e.rest_collisions.map(|collisions| RestRule { collisions }),
+            max_events: e.max_events_per_particle.map(|k| {
+                k.saturating_mul(released as u64)
+                    .saturating_add(EVENT_BUDGET_FLOOR)
+            }),
+            ..EventConfig::default()
         }
     }
 }

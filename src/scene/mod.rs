@@ -3,9 +3,13 @@
 //!
 //! A [`Scene`] says what to simulate — the bed (Powell packing, or a LAMMPS/LIGGGHTS data
 //! file), one or two blobs, materials, pair laws per contact class, effects, integrator, time
-//! step, observers, stop rule, outputs — and [`Scene::build`] validates it and produces the
-//! initial [`System`], the engine choices and the run settings, plus warnings. Every error
-//! names the value and the bound. [`Scene::thesis_default`] is the thesis's soft-sphere set-up (choices for
+//! step, gravity, observers, stop rule, outputs — and which engine runs it: the soft-sphere
+//! engine (`tamis-soft`, the default) or the event-driven one (`tamis-event`, its settings in
+//! [`EventSpec`]). [`Scene::build`] validates it — every runtime choice (search method,
+//! integrator, law combination, effects) is resolved and checked there, so a scene that builds
+//! also starts — and produces the initial [`System`] with the settings of both engines, plus
+//! warnings. Every error names the value and the bound. [`BuiltScene::run`] runs it on the
+//! scene's engine. [`Scene::thesis_default`] is the thesis's soft-sphere set-up (choices for
 //! the values the thesis leaves unstated are documented in `docs/soft.md`).
 
 mod build;
@@ -13,6 +17,7 @@ mod error;
 
 use serde::{Deserialize, Serialize};
 use tamis_core::{Material, StopRule, System};
+use tamis_event::{EventConfig, RootMethod, TcPairRule};
 use tamis_integrate::Scheme;
 use tamis_soft::{NormalChoice, RunChoice, SoftConfig, TangentialChoice};
 
@@ -21,6 +26,10 @@ pub use error::SceneError;
 /// Geometric trapping threshold Φ_a = (2/√3 − 1)⁻¹ ≈ 6.46 (Lominé 2007 eq. (1.9)): below it a
 /// particle can be too large for the narrowest neck of three touching bed spheres.
 pub const PHI_A: f64 = 6.464101615137754;
+
+/// Events allowed on top of [`EventSpec::max_events_per_particle`] × N: a short run of a few
+/// particles still processes many sample and cell-crossing events, which do not scale with N.
+pub const EVENT_BUDGET_FLOOR: u64 = 2_000_000;
 
 /// The fixed bed.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -135,13 +144,99 @@ pub struct Outputs {
     pub final_data: Option<String>,
 }
 
+/// Which engine runs a scene.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum EngineKind {
+    /// `tamis-soft`: soft spheres, time-driven (Lominé 2007 §3.5); the default.
+    #[default]
+    Soft,
+    /// `tamis-event`: inelastic hard spheres, event-driven, TC model (Lominé 2007 §3.4).
+    Event,
+}
+
+impl EngineKind {
+    /// Every engine, default first.
+    pub const ALL: [EngineKind; 2] = [EngineKind::Soft, EngineKind::Event];
+
+    /// The scene-file name (`"soft"`, `"event"`).
+    pub fn key(self) -> &'static str {
+        match self {
+            EngineKind::Soft => "soft",
+            EngineKind::Event => "event",
+        }
+    }
+
+    /// Parses a [`EngineKind::key`].
+    ///
+    /// # Errors
+    /// [`SceneError::UnknownName`] listing the valid keys.
+    pub fn from_key(key: &str) -> Result<Self, SceneError> {
+        Self::ALL
+            .into_iter()
+            .find(|e| e.key() == key)
+            .ok_or_else(|| SceneError::UnknownName {
+                what: "engine".into(),
+                value: key.into(),
+                valid: Self::ALL.map(EngineKind::key).join(", "),
+            })
+    }
+}
+
+/// Settings of the event-driven engine (the `[event]` section). The defaults are the thesis's
+/// production ED (Lominé 2007 §3.4): TC model with t_c = 1e-6 s, the rest rule after 64
+/// low-speed collisions, quartic roots by isolation, the "either" TC pair rule, no
+/// particle–particle collisions through the periodic boundary, no event budget. Hard spheres
+/// without friction or rotation: [`crate::percolation::run_event`] drops both.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct EventSpec {
+    /// TC model duration t_c, s (eq. (3.17)); 0 disables it.
+    pub t_c: f64,
+    /// Consecutive low-speed collisions before a particle is put to rest (`None`: no rest
+    /// rule; the speed threshold is `stop.rest_speed`).
+    pub rest_collisions: Option<u32>,
+    /// Quartic root method for moving–fixed contacts.
+    pub root_method: RootMethod,
+    /// Whose clock makes a particle–particle collision elastic under the TC model.
+    pub tc_pair_rule: TcPairRule,
+    /// Particle–particle collisions through the lateral periodic boundary (the thesis: no,
+    /// Lominé 2007 §3.4.3).
+    pub periodic_pairs: bool,
+    /// Event budget per released particle (`None`: unlimited): the run fails with
+    /// `EventError::EventBudget` after this × N + [`EVENT_BUDGET_FLOOR`] events, instead of
+    /// grinding on through ever shorter intervals.
+    pub max_events_per_particle: Option<u64>,
+}
+
+impl Default for EventSpec {
+    fn default() -> Self {
+        let d = EventConfig::default();
+        Self {
+            t_c: d.t_c,
+            rest_collisions: d.rest.map(|r| r.collisions),
+            root_method: d.root_method,
+            tc_pair_rule: d.tc_pair_rule,
+            periodic_pairs: d.periodic_pairs,
+            max_events_per_particle: None,
+        }
+    }
+}
+
 fn default_rest_radius_over_d() -> f64 {
     0.5
+}
+
+fn default_gravity() -> f64 {
+    tamis_core::G
 }
 
 /// A complete percolation scene.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Scene {
+    /// Engine that runs the scene (default soft).
+    #[serde(default)]
+    pub engine: EngineKind,
     /// The fixed bed.
     pub bed: BedSpec,
     /// Bed material (density in kg/m³).
@@ -166,6 +261,9 @@ pub struct Scene {
     pub dt_divisor: f64,
     /// Verlet skin, m (`None`: d/4).
     pub skin: Option<f64>,
+    /// Gravitational acceleration along −z, m/s² (> 0; default `tamis_core::G`).
+    #[serde(default = "default_gravity")]
+    pub gravity: f64,
     /// Observers.
     pub observers: ObserverSpec,
     /// Stop rule (`rest_speed` is the event engine's rest threshold per collision).
@@ -179,17 +277,25 @@ pub struct Scene {
     pub threads: usize,
     /// Output files.
     pub outputs: Outputs,
+    /// Event-driven engine settings (used when `engine = "event"`).
+    #[serde(default)]
+    pub event: EventSpec,
 }
 
-/// A validated scene, ready to run.
+/// A validated scene, ready to run on either engine.
 #[derive(Debug, Clone)]
 pub struct BuiltScene {
     /// Initial state.
     pub system: System,
-    /// Engine choices.
+    /// The engine the scene asks for.
+    pub engine: EngineKind,
+    /// Soft engine choices.
     pub choice: RunChoice,
-    /// Run settings.
+    /// Soft engine run settings.
     pub config: SoftConfig,
+    /// Event engine settings (its observers and stop rule are `config.observers` and
+    /// `config.stop`).
+    pub event: EventConfig,
     /// Warnings (e.g. D/d below Φ_a).
     pub warnings: Vec<String>,
     /// Mean bed diameter D, m.
@@ -200,8 +306,33 @@ pub struct BuiltScene {
     pub bed_top: f64,
     /// Receptacle centre (x, y), m (the first blob's lateral centre).
     pub receptacle_centre: [f64; 2],
-    /// Shortest contact duration t_c, s.
+    /// Particle ids of each blob, in the order of [`Scene::blobs`] (empty when the particles
+    /// come from a data file).
+    pub blob_ids: Vec<std::ops::Range<u32>>,
+    /// Shortest contact duration t_c of the soft contact classes, s.
     pub t_c: f64,
+}
+
+impl BuiltScene {
+    /// Height of the first-passage plane H_init, m (Lominé 2007 §4.2.2; `None` if the
+    /// observers have none).
+    pub fn h_init(&self) -> Option<f64> {
+        self.config.observers.passage_z
+    }
+
+    /// Runs the scene on its engine ([`BuiltScene::engine`]) to its stop rule and summarises
+    /// it: the one entry drivers use, so that they never pick an engine path themselves.
+    ///
+    /// # Errors
+    /// [`crate::percolation::RunError`] from the engine.
+    pub fn run(
+        &self,
+    ) -> Result<
+        (crate::percolation::Outcome, crate::percolation::Summary),
+        crate::percolation::RunError,
+    > {
+        crate::percolation::run(self)
+    }
 }
 
 impl Scene {
@@ -211,11 +342,13 @@ impl Scene {
     /// base, 5 % uniform size dispersion of the bed, N = 1000 particles one D above the bed top,
     /// k_npg = 2e5 N/m, k_npp = 5e5 N/m, e_pg = 0.84, e_pp = 0.99, LSD normal (with the
     /// max(0, ·) fix (3.33)) + Cundall–Strack tangential with μ = 0.3 and k_t = 2/7 k_n,
-    /// rotation on, velocity Verlet, dt = t_c/100 of the stiffest pair.
+    /// rotation on, velocity Verlet, dt = t_c/100 of the stiffest pair, g = 9.81 m/s², on the
+    /// soft engine ([`EventSpec::default`] for the event engine).
     pub fn thesis_default() -> Self {
         let d_bed = 0.016;
         let d = 0.0016;
         Self {
+            engine: EngineKind::Soft,
             bed: BedSpec::Powell {
                 diameter: d_bed,
                 height_over_d: 14.0,
@@ -256,6 +389,7 @@ impl Scene {
             dt: None,
             dt_divisor: 100.0,
             skin: None,
+            gravity: tamis_core::G,
             observers: ObserverSpec {
                 sample_interval: 1e-2,
                 passage_depth_over_d: 2.0,
@@ -271,10 +405,25 @@ impl Scene {
             rest_radius_over_d: default_rest_radius_over_d(),
             threads: 1,
             outputs: Outputs::default(),
+            event: EventSpec::default(),
         }
     }
 
-    /// Parses a scene from TOML.
+    /// Sets every random seed of the scene from one: the Powell bed's seed is `seed`, blob k's
+    /// is `seed · 1_000_003 + k + 1` (so one "seed 1" means the same bed and blobs in every
+    /// driver, and blobs never share a seed with each other or with a nearby bed seed). A
+    /// data-file bed has no seed.
+    pub fn reseed(&mut self, seed: u64) {
+        if let BedSpec::Powell { seed: s, .. } = &mut self.bed {
+            *s = seed;
+        }
+        for (k, b) in self.blobs.iter_mut().enumerate() {
+            b.seed = seed.wrapping_mul(1_000_003).wrapping_add(k as u64 + 1);
+        }
+    }
+
+    /// Parses a scene from TOML. Keys added after a scene file was written (`engine`,
+    /// `gravity`, `[event]`, …) take their defaults.
     ///
     /// # Errors
     /// [`SceneError::Toml`] with the parser's message (it names the key, and lists the valid

@@ -215,3 +215,168 @@ fn every_choice_that_builds_also_starts() {
         }
     }
 }
+
+/// The scene's TOML without the lines of `keys` and without the `[section]` tables of
+/// `sections`: a scene file written before those keys existed.
+fn without(toml: &str, keys: &[&str], sections: &[&str]) -> String {
+    let mut out = String::new();
+    let mut skipping = false;
+    for line in toml.lines() {
+        if line.starts_with('[') {
+            skipping = sections.iter().any(|s| line.trim() == format!("[{s}]"));
+        }
+        if skipping || keys.iter().any(|k| line.starts_with(&format!("{k} ="))) {
+            continue;
+        }
+        out.push_str(line);
+        out.push('\n');
+    }
+    out
+}
+
+#[test]
+fn scene_files_without_the_engine_gravity_and_event_keys_still_load() {
+    let t = Scene::thesis_default().to_toml().unwrap();
+    assert!(
+        t.contains("engine = \"soft\"") && t.contains("[event]"),
+        "{t}"
+    );
+    let old = without(&t, &["engine", "gravity"], &["event"]);
+    assert!(!old.contains("engine") && !old.contains("[event]") && !old.contains("gravity"));
+    let s = Scene::from_toml(&old).unwrap();
+    assert_eq!(s, Scene::thesis_default());
+    assert_eq!(s.engine, EngineKind::Soft);
+    assert_eq!(s.gravity, tamis_core::G);
+    // A partial [event] section keeps the other defaults; a typo in it is an error.
+    let partial = format!("{old}\n[event]\nmax_events_per_particle = 500\n");
+    let s = Scene::from_toml(&partial).unwrap();
+    assert_eq!(
+        s.event,
+        EventSpec {
+            max_events_per_particle: Some(500),
+            ..EventSpec::default()
+        }
+    );
+    let typo = format!("{old}\n[event]\nt_cc = 1e-6\n");
+    let e = Scene::from_toml(&typo).unwrap_err().to_string();
+    assert!(e.contains("t_cc"), "{e}");
+}
+
+#[test]
+fn the_engine_is_a_scene_key() {
+    let t = small().to_toml().unwrap();
+    let s = Scene::from_toml(&t.replace("engine = \"soft\"", "engine = \"event\"")).unwrap();
+    assert_eq!(s.engine, EngineKind::Event);
+    assert_eq!(s.build().unwrap().engine, EngineKind::Event);
+    let e = Scene::from_toml(&t.replace("engine = \"soft\"", "engine = \"md\""))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("md") && e.contains("soft") && e.contains("event"),
+        "{e}"
+    );
+    let e = EngineKind::from_key("md").unwrap_err().to_string();
+    assert!(e.contains("\"md\"") && e.contains("soft, event"), "{e}");
+    for k in EngineKind::ALL {
+        assert_eq!(EngineKind::from_key(k.key()).unwrap(), k);
+    }
+}
+
+#[test]
+fn the_event_section_resolves_into_the_thesis_event_settings() {
+    let b = small().build().unwrap();
+    // The defaults are the event engine's own, i.e. the thesis's production ED.
+    assert_eq!(b.event, tamis_event::EventConfig::default());
+    assert_eq!(b.event.t_c, 1e-6);
+    assert_eq!(b.event.rest, Some(tamis_event::RestRule { collisions: 64 }));
+    assert!(!b.event.rotation && !b.event.periodic_pairs);
+    let mut s = small();
+    s.event.max_events_per_particle = Some(1000);
+    s.event.rest_collisions = None;
+    s.event.t_c = 0.0;
+    let b = s.build().unwrap();
+    assert_eq!(b.event.max_events, Some(1000 * 50 + EVENT_BUDGET_FLOOR));
+    assert_eq!((b.event.rest, b.event.t_c), (None, 0.0));
+    for (what, bad) in [
+        ("event.t_c", {
+            let mut s = small();
+            s.event.t_c = -1e-6;
+            s
+        }),
+        ("event.rest_collisions", {
+            let mut s = small();
+            s.event.rest_collisions = Some(0);
+            s
+        }),
+        ("event.max_events_per_particle", {
+            let mut s = small();
+            s.event.max_events_per_particle = Some(0);
+            s
+        }),
+    ] {
+        let e = with_missing_bed_file(bad).build().unwrap_err().to_string();
+        assert!(e.contains(what), "{e}");
+    }
+}
+
+#[test]
+fn gravity_is_a_checked_scene_parameter_for_both_engines() {
+    let b = small().build().unwrap();
+    assert_eq!(b.config.gravity, tamis_core::GRAVITY);
+    assert_eq!(b.event.gravity, tamis_core::G);
+    let mut s = small();
+    s.gravity = 1.62;
+    let b = s.build().unwrap();
+    assert_eq!(b.config.gravity, tamis_core::DVec3::new(0.0, 0.0, -1.62));
+    assert_eq!(b.event.gravity, 1.62);
+    for g in [0.0, -9.81, f64::NAN, f64::INFINITY] {
+        let mut s = with_missing_bed_file(small());
+        s.gravity = g;
+        let e = s.build().unwrap_err().to_string();
+        assert!(e.contains("gravity") && e.contains("> 0"), "{g}: {e}");
+    }
+}
+
+#[test]
+fn one_seed_sets_the_bed_and_every_blob() {
+    let mut s = small();
+    let mut b = s.blobs[0].clone();
+    b.seed = 99;
+    s.blobs.push(b);
+    s.reseed(5);
+    assert!(matches!(s.bed, BedSpec::Powell { seed: 5, .. }));
+    assert_eq!(s.blobs[0].seed, 5 * 1_000_003 + 1);
+    assert_eq!(s.blobs[1].seed, 5 * 1_000_003 + 2);
+}
+
+#[test]
+fn blob_ids_follow_the_blobs() {
+    let mut s = small();
+    let mut b = s.blobs[0].clone();
+    b.count = 20;
+    b.diameter = 0.0012;
+    s.blobs.push(b);
+    s.blob_separation = Some(0.008);
+    let b = s.build().unwrap();
+    assert_eq!(b.blob_ids, vec![0..50, 50..70]);
+    let p = &b.system.particles;
+    assert!((0..p.len()).all(|i| (p.radius[i] == 0.0006) == (p.id[i] >= 50)));
+}
+
+#[test]
+fn a_built_scene_runs_on_its_own_engine() {
+    let mut s = small();
+    s.blobs[0].count = 10;
+    s.stop.time_cap = 0.05;
+    for engine in EngineKind::ALL {
+        s.engine = engine;
+        let b = s.build().unwrap();
+        let (out, summary) = b.run().unwrap();
+        assert_eq!(summary.engine, engine.key());
+        assert_eq!(summary.released, 10);
+        let event = matches!(out, crate::percolation::Outcome::Event(_));
+        assert_eq!(event, engine == EngineKind::Event);
+        assert!(out.sim_time() > 0.0 && out.work() > 0);
+        assert_eq!(b.h_init(), b.config.observers.passage_z);
+    }
+}
