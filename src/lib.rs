@@ -2,8 +2,9 @@
 //!
 //! Granular flows through porous media, after F. Lominé's 2007 thesis *Écoulements de
 //! particules dans un milieu poreux*. This facade re-exports the member crates and holds the
-//! scene description ([`scene`]), the percolation driver ([`percolation`]), LAMMPS data-file
-//! input ([`io`]) and the cross-code comparison with LIGGGHTS ([`peers`]).
+//! scene description ([`scene`]), the percolation driver ([`percolation`]), observers of the
+//! thesis's observables ([`observers`]), LAMMPS data-file input ([`io`]) and the cross-code
+//! comparison with LIGGGHTS ([`peers`]).
 #![warn(missing_docs)]
 
 pub use tamis_analysis as analysis;
@@ -17,6 +18,7 @@ pub use tamis_packing as packing;
 pub use tamis_soft as soft;
 
 pub mod io;
+pub mod observers;
 pub mod peers;
 pub mod percolation;
 pub mod scene;
