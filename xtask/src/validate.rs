@@ -7,9 +7,9 @@
 //! `--full` uses thesis-sized parameters. Nothing is hard-coded: every verdict is computed from
 //! the runs of this invocation, and a trend that disagrees with the thesis is reported as such.
 //!
-//! Layout: [`scene`] builds and runs the shared percolation scene (bed + blob → event engine),
-//! [`trend`] turns a series into a verdict, [`plot`] draws SVGs, [`report`] writes the README;
-//! one module per figure family ([`packing`], [`collapse`], [`percolation`], [`dispersion`],
+//! Layout: [`scene`] describes the shared percolation scene as a `tamis::scene::Scene` and
+//! runs it on either engine through the facade, [`trend`] turns a series into a verdict,
+//! [`plot`] draws SVGs, [`report`] writes the README; one module per figure family ([`packing`], [`collapse`], [`percolation`], [`dispersion`],
 //! [`soft`], [`mixing`]).
 
 mod collapse;

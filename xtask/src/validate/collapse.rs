@@ -5,6 +5,12 @@
 //! until the flights fall below the clock's resolution and the engine reports a stall. With
 //! TC (t_c = 1 µs) the collisions turn elastic once a flight is shorter than t_c, i.e. after
 //! ≈ k_max (3.16) inelastic bounces.
+//!
+//! This is a check of the engine's collision rule, not a percolation run: one ball, no bed, a
+//! reflecting plane and the rest rule off, none of which a `tamis::scene::Scene` describes.
+//! So it builds its one-particle `System` from `tamis_core` and drives the `EventEngine`
+//! event by event itself (it needs every impact record), and nothing here comes from
+//! `tamis_packing`.
 
 use tamis_core::{
     Bed, DVec3, Domain, Material, MaterialTable, ObserverConfig, PairProps, Particles, StopRule,

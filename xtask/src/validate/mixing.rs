@@ -14,26 +14,27 @@
 //! counted, below the ED limit N_p ≈ 175 of §4.2, where the ED and MD transit times agree), and
 //! ED is about an order of magnitude cheaper per simulated second here.
 //!
-//! **M(t).** The engine is stepped event by event; at every sample time t_s the horizontal
-//! positions of all particles at t_s are taken (free flight from each particle's last event;
-//! the one or two particles of the event that crossed t_s are extrapolated back by less than
-//! one event interval) and passed to `tamis_analysis::mixing::rose_index` with the bed axis as
-//! centre and x (the line joining the blobs) as the direction of the half-planes, `K = √N`
-//! samples (`Sampling::Auto`; the thesis does not give m₀). Sampling stops at the first exit,
-//! as the thesis computes M while all particles are inside. M_∞ is
+//! **M(t).** The observer `tamis::observers::mixing::MixingIndex` samples M: at every sample
+//! time t_s it takes the horizontal positions of all particles and passes them to
+//! `tamis_analysis::mixing::rose_index` with the bed axis as centre and x (the line joining
+//! the blobs) as the direction of the half-planes, `K = √N` samples (`Sampling::Auto`; the
+//! thesis does not give m₀); it stops the run at the first exit, as the thesis computes M
+//! while all particles are inside. Until the event engine drives observers itself, the engine
+//! is stepped event by event here and the observer is handed the positions at t_s (free
+//! flight from each particle's last event; the one or two particles of the event that crossed
+//! t_s are extrapolated back by less than one event interval). M_∞ is
 //! `tamis_analysis::mixing::mixing_plateau` of M(t).
 
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use tamis::scene::{BedSpec, BlobSpec, Scene};
+use tamis::observers::mixing::MixingIndex;
+use tamis::scene::{BedSpec, BlobSpec, EngineKind, Scene};
 use tamis_analysis::Estimate;
 use tamis_analysis::geometry::crowding_number;
-use tamis_analysis::mixing::{
-    MixingOptions, Plateau, Sampling, Species, mixing_plateau, rose_index,
-};
-use tamis_core::StopRule;
-use tamis_event::{EventConfig, EventEngine, EventKindRecord};
+use tamis_analysis::mixing::{Plateau, mixing_plateau};
+use tamis_core::{DVec3, Observer, View};
+use tamis_event::{EventEngine, EventKindRecord};
 
 use super::Ctx;
 use super::plot::{self, Axes, Series};
@@ -51,7 +52,8 @@ const FLAT: f64 = 0.1;
 /// Plateau search: at least this many trailing samples, drift within this fraction of M.
 const PLATEAU_POINTS: usize = 10;
 const PLATEAU_TOL: f64 = 0.03;
-/// Event budget per particle (plus a fixed 2 M), as for the percolation scenes.
+/// Event budget per particle (plus the scene's fixed `EVENT_BUDGET_FLOOR`), as for the
+/// percolation scenes.
 const EVENTS_PER_PARTICLE: u64 = 4000;
 
 /// One two-blob release.
@@ -67,7 +69,7 @@ pub struct Mixer {
     pub h_over_d: f64,
     /// Lateral box side L/D.
     pub lateral_over_d: f64,
-    /// Seed of the bed (blobs: `seed + 1_000_003`, `seed + 2_000_003`).
+    /// Seed of the bed and both blobs (`Scene::reseed`).
     pub seed: u64,
     /// Interval between M samples, s.
     pub sample_interval: f64,
@@ -106,9 +108,10 @@ impl Mixer {
         c(self.n, self.d()) + c(self.n2(), self.d() / self.size_ratio)
     }
 
-    /// The facade scene.
+    /// The facade scene, on the event engine.
     pub fn scene(&self) -> Scene {
         let mut s = Scene::thesis_default();
+        s.engine = EngineKind::Event;
         s.bed = BedSpec::Powell {
             diameter: BED_D,
             height_over_d: self.h_over_d,
@@ -116,23 +119,20 @@ impl Mixer {
             dispersion: 0.05,
             seed: self.seed,
         };
-        let blob = |count: usize, diameter: f64, seed: u64| BlobSpec {
+        let blob = |count: usize, diameter: f64| BlobSpec {
             count: count as i64,
             diameter,
             material: 0,
             centre_xy: None,
             gap: None,
             velocity: [0.0; 3],
-            seed,
+            seed: 0,
         };
         s.blobs = vec![
-            blob(self.n, self.d(), self.seed.wrapping_add(1_000_003)),
-            blob(
-                self.n2(),
-                self.d() / self.size_ratio,
-                self.seed.wrapping_add(2_000_003),
-            ),
+            blob(self.n, self.d()),
+            blob(self.n2(), self.d() / self.size_ratio),
         ];
+        s.reseed(self.seed);
         s.blob_separation = Some(self.l_sep_over_d * BED_D);
         // Hard spheres: normal restitution only (the thesis' production ED, §3.4).
         s.effects.friction = false;
@@ -141,89 +141,89 @@ impl Mixer {
         s.contact.e_pp = 0.99;
         s.observers.sample_interval = self.sample_interval;
         s.stop.time_cap = self.time_cap;
+        s.event.max_events_per_particle = Some(EVENTS_PER_PARTICLE);
         s
     }
 
     /// Builds the scene and runs it on the event engine, sampling M(t) until the first exit.
     pub fn run(&self) -> Result<MixRun, String> {
         let built = self.scene().build().map_err(|e| e.to_string())?;
-        let total = built.system.particles.len();
-        let opts = MixingOptions {
-            axis: (built.receptacle_centre[0], built.receptacle_centre[1]),
-            direction: 0.0,
-            sampling: Sampling::Auto,
-        };
-        let cfg = EventConfig {
-            max_events: Some(EVENTS_PER_PARTICLE * total as u64 + 2_000_000),
-            ..EventConfig::default()
-        };
-        let stop = StopRule {
-            time_cap: self.time_cap,
-            ..StopRule::default()
-        };
-        let mut eng = EventEngine::new(built.system, cfg, built.config.observers, stop)
-            .map_err(|e| e.to_string())?;
-        let n1 = self.n as u32;
-        let (mut m1, mut m2) = (f64::NAN, f64::NAN);
-        for i in 0..eng.len() {
-            let m = eng.radius_mass(i).1;
-            if eng.particle_id(i) < n1 {
-                m1 = m
-            } else {
-                m2 = m
-            }
-        }
-        let mut out = MixRun {
-            mixer: *self,
-            t: Vec::new(),
-            m: Vec::new(),
-            per_sample: f64::NAN,
-            first_exit: None,
-            events: 0,
-            wall_s: 0.0,
-            plateau: Err("not computed".into()),
-        };
-        let mut pos: [[Vec<f64>; 2]; 2] = Default::default();
-        let mut k = 0u32;
-        while let Some(rec) = eng.step().map_err(|e| e.to_string())? {
-            if matches!(rec.kind, EventKindRecord::Exit { .. }) {
-                out.first_exit = Some(rec.time);
+        let mut obs = MixingIndex::two_blobs(&built, self.sample_interval)
+            .ok_or("the mixing scene has two blobs")?;
+        let mut eng = tamis::percolation::event_engine(&built).map_err(|e| e.to_string())?;
+        // Stand-in for `eng.run_with(&mut obs)`, which the event engine does not have yet: step
+        // event by event, hand the observer the particles at each of its sample times and the
+        // first exit, and stop when it asks. With `run_with` this loop is that one call.
+        let mut snap = Snapshot::default();
+        while !obs.stop_requested() {
+            let Some(rec) = eng.step().map_err(|e| e.to_string())? else {
                 break;
+            };
+            while obs.next_sample() < rec.time {
+                let ts = obs.next_sample();
+                obs.sample(&snap.at(&eng, ts));
             }
-            let mut ts = f64::from(k) * self.sample_interval;
-            while ts < rec.time {
-                pos.iter_mut().flatten().for_each(Vec::clear);
-                for i in 0..eng.len() {
-                    let (p, _) = eng.state_at(i, ts);
-                    let s = usize::from(eng.particle_id(i) >= n1);
-                    pos[s][0].push(p.x);
-                    pos[s][1].push(p.y);
-                }
-                let st = rose_index(
-                    Species {
-                        x: &pos[0][0],
-                        y: &pos[0][1],
-                        particle_mass: m1,
-                    },
-                    Species {
-                        x: &pos[1][0],
-                        y: &pos[1][1],
-                        particle_mass: m2,
-                    },
-                    &opts,
-                )
-                .map_err(|e| format!("mixing index at t = {ts} s: {e}"))?;
-                out.t.push(ts);
-                out.m.push(st.index);
-                out.per_sample = st.particles_per_sample;
-                k += 1;
-                ts = f64::from(k) * self.sample_interval;
+            if matches!(rec.kind, EventKindRecord::Exit { .. })
+                && let Some(exit) = eng.observations().exits.last()
+            {
+                obs.exit(exit);
             }
         }
-        out.events = eng.event_mix().total();
-        out.plateau =
-            mixing_plateau(&out.t, &out.m, PLATEAU_POINTS, PLATEAU_TOL).map_err(|e| e.to_string());
-        Ok(out)
+        if let Some((ts, e)) = obs.failure() {
+            return Err(format!("mixing index at t = {ts} s: {e}"));
+        }
+        let (t, m) = (obs.times().to_vec(), obs.index().to_vec());
+        let plateau =
+            mixing_plateau(&t, &m, PLATEAU_POINTS, PLATEAU_TOL).map_err(|e| e.to_string());
+        Ok(MixRun {
+            mixer: *self,
+            per_sample: obs
+                .last_state()
+                .map_or(f64::NAN, |s| s.particles_per_sample),
+            first_exit: obs.first_exit(),
+            events: eng.event_mix().total(),
+            wall_s: 0.0,
+            plateau,
+            t,
+            m,
+        })
+    }
+}
+
+/// The columns of a [`View`] of an event engine at one instant (free flight of every particle
+/// from its last event), reused between samples.
+#[derive(Default)]
+struct Snapshot {
+    id: Vec<u32>,
+    pos: Vec<DVec3>,
+    vel: Vec<DVec3>,
+    radius: Vec<f64>,
+    resting: Vec<bool>,
+}
+
+impl Snapshot {
+    fn at(&mut self, eng: &EventEngine, t: f64) -> View<'_> {
+        self.id.clear();
+        self.pos.clear();
+        self.vel.clear();
+        self.radius.clear();
+        self.resting.clear();
+        for i in 0..eng.len() {
+            let (p, v) = eng.state_at(i, t);
+            self.id.push(eng.particle_id(i));
+            self.pos.push(p);
+            self.vel.push(v);
+            self.radius.push(eng.radius_mass(i).0);
+            self.resting.push(eng.is_resting(i));
+        }
+        View {
+            time: t,
+            id: &self.id,
+            pos: &self.pos,
+            vel: &self.vel,
+            radius: &self.radius,
+            resting: &self.resting,
+        }
     }
 }
 

@@ -1,10 +1,14 @@
 //! The percolation scene of chapter 4 (Lominé 2007), shared by every percolation figure and both
 //! engines: a Powell bed of glass spheres (D = 16 mm, 5 % dispersion) in a laterally periodic
 //! box, a cube-shaped blob of N steel particles (D/d) one mean D above the bed top, released
-//! at rest; H_init = top − 2D; ⟨t⟩ = mean of t_exit − t_init (§4.2.2). The event-driven runs build
-//! the system here from `tamis_packing`; the soft-sphere runs go through the facade's
+//! at rest; H_init = top − 2D; ⟨t⟩ = mean of t_exit − t_init (§4.2.2).
+//!
+//! [`Percolation`] is only a description: [`Percolation::scene`] turns it into a
 //! `tamis::scene::Scene` (its thesis defaults: LSD + Cundall–Strack, μ = 0.3, velocity Verlet,
-//! dt = t_c/100) with the same bed, blob and restitution parameters.
+//! dt = t_c/100 for the soft engine; the `[event]` defaults, TC t_c = 1 µs and the rest rule,
+//! for the event engine) and [`Percolation::run`] runs it through `BuiltScene::run`. Both
+//! engines therefore share the bed, the blob, the material table, the seeds
+//! (`Scene::reseed`) and H_init (two measured mean bed diameters below the bed top).
 //!
 //! Runs are cached by scene, so figures that plot different quantities of the same runs
 //! (⟨t⟩ and V_stat against D/d) share them, and independent runs go to worker threads (each run
@@ -14,37 +18,24 @@ use std::collections::HashMap;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex};
 
+use tamis::scene::{BedSpec, EngineKind, Scene};
 use tamis_analysis::geometry::crowding_number;
-use tamis_analysis::transit::h_init;
 use tamis_analysis::{Estimate, RunSummary};
-use tamis_core::{
-    Domain, Material, MaterialTable, Observations, ObserverConfig, PairProps, StopRule, System,
-};
-use tamis_event::{EventConfig, EventEngine};
-use tamis_packing::blob::bottom_above_bed;
-use tamis_packing::{BlobParams, PowellParams, blob, generate};
+use tamis_core::Observations;
 
 /// Bed-sphere mean diameter D, m (the thesis' glass beads).
 pub const BED_D: f64 = 0.016;
 
 /// Event budget per released particle of an event-driven run at H/D ≤ 14 (proportionally more
-/// for taller beds; plus a fixed 2 M).
+/// for taller beds; plus the scene's fixed `EVENT_BUDGET_FLOOR`). Runs at e_pg = 0.84 need
+/// ~1500 events per particle, at e_pg = 0.6 about 21 000: the TC model's minimal hops.
 const EVENTS_PER_PARTICLE: u64 = 30_000;
-
-/// Which engine runs a scene.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Engine {
-    /// `tamis_event`: inelastic hard spheres, TC model (thesis §3.4).
-    Event,
-    /// `tamis_soft` through `tamis::scene::Scene`: soft spheres (thesis §3.5).
-    Soft,
-}
 
 /// One percolation scene (all lengths relative to D).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Percolation {
     /// Engine.
-    pub engine: Engine,
+    pub engine: EngineKind,
     /// Particles N.
     pub n: usize,
     /// D/d.
@@ -57,7 +48,7 @@ pub struct Percolation {
     pub e_pg: f64,
     /// Particle–particle restitution e_pp.
     pub e_pp: f64,
-    /// Seed of the bed (the blob uses `seed + 1_000_003`).
+    /// Seed of the bed and the blob (`Scene::reseed`).
     pub seed: u64,
     /// Moment sampling interval, s.
     pub sample_interval: f64,
@@ -69,10 +60,10 @@ pub struct Percolation {
 
 impl Percolation {
     /// The thesis defaults (Lominé 2007 ch. 4, e.g. Fig 4.4): D/d = 10, H/D = 14, e_pg = 0.84,
-    /// e_pp = 0.99; a 10 D × 10 D base.
+    /// e_pp = 0.99; a 10 D × 10 D base; on the event engine.
     pub fn thesis(n: usize, seed: u64) -> Self {
         Self {
-            engine: Engine::Event,
+            engine: EngineKind::Event,
             n,
             ratio: 10.0,
             h_over_d: 14.0,
@@ -99,7 +90,7 @@ impl Percolation {
     /// The same scene on the soft-sphere engine.
     pub fn soft(self) -> Self {
         Self {
-            engine: Engine::Soft,
+            engine: EngineKind::Soft,
             ..self
         }
     }
@@ -107,8 +98,10 @@ impl Percolation {
     /// One-line description for set-up paragraphs.
     pub fn describe(&self) -> String {
         let engine = match self.engine {
-            Engine::Event => "event-driven (TC t_c = 1 µs, rest rule on)".to_string(),
-            Engine::Soft => format!(
+            EngineKind::Event => "event-driven via `tamis::scene::Scene` (`engine = \"event\"`: \
+                                  TC t_c = 1 µs, rest rule on, smooth hard spheres)"
+                .to_string(),
+            EngineKind::Soft => format!(
                 "soft spheres via `tamis::scene::Scene::thesis_default` (LSD with the (3.33) fix, \
                  Cundall–Strack μ = 0.3, rotation, velocity Verlet, dt = t_c/{})",
                 self.dt_divisor
@@ -118,7 +111,7 @@ impl Percolation {
             "{engine}, Powell bed D = {:.0} mm (5 % uniform dispersion), H/D = {}, base {} D × {} D \
              laterally periodic; steel particles d = D/{} released at rest as a cube one D above \
              the bed top; e_pg = {}, e_pp = {}; ⟨t⟩ = mean of t_exit − t_init with \
-             H_init = top − 2D; samples every {} s; cap {} s",
+             H_init = top − 2D (D: the bed's measured mean diameter); samples every {} s; cap {} s",
             BED_D * 1e3,
             self.h_over_d,
             self.lateral_over_d,
@@ -135,93 +128,12 @@ impl Percolation {
         format!("{self:?}")
     }
 
-    /// The system and the bed top, m.
-    pub fn system(&self) -> Result<(System, f64), String> {
-        let l = self.lateral_over_d * BED_D;
-        let bed = generate(
-            &PowellParams::filling(self.h_over_d * BED_D, BED_D, (l, l)).with_seed(self.seed),
-        )
-        .map_err(|e| format!("bed: {e}"))?;
-        let top = bed.top();
-        let mut bp = BlobParams::new(
-            self.n,
-            self.d(),
-            (0.5 * l, 0.5 * l),
-            bottom_above_bed(top, BED_D),
-        );
-        bp.seed = self.seed.wrapping_add(1_000_003);
-        let bl = blob(&bp).map_err(|e| format!("blob: {e}"))?;
-        let (_, hi) = bl.extent();
-        let steel = Material::steel();
-        let mut materials = MaterialTable::new(
-            vec![steel.clone(), Material::glass()],
-            PairProps::smooth(self.e_pp),
-        )
-        .map_err(|e| e.to_string())?;
-        materials
-            .set_pair(0, 1, PairProps::smooth(self.e_pg))
-            .map_err(|e| e.to_string())?;
-        let domain = Domain::laterally_periodic(l, l, hi.z + BED_D).map_err(|e| e.to_string())?;
-        let system = System {
-            domain,
-            materials,
-            particles: bl.to_particles(0, &steel, 0, false),
-            bed: bed.into_bed(1),
-            time: 0.0,
-        };
-        Ok((system, top))
-    }
-
-    /// Builds and runs the scene on its engine.
-    pub fn run(&self) -> Result<Run, String> {
-        match self.engine {
-            Engine::Event => self.run_event(),
-            Engine::Soft => self.run_soft(),
-        }
-    }
-
-    fn run_event(&self) -> Result<Run, String> {
-        let (system, top) = self.system()?;
-        let h_init = h_init(top, BED_D);
-        let observe = ObserverConfig {
-            sample_interval: self.sample_interval,
-            passage_z: Some(h_init),
-            exit_floor_z: 0.0,
-        };
-        let stop = StopRule {
-            time_cap: self.time_cap,
-            ..StopRule::default()
-        };
-        // A budget of events: a run that grinds through tiny intervals without stalling outright
-        // fails with a clear message instead of holding the report (runs at e_pg = 0.84 need
-        // ~1500 events per particle, at e_pg = 0.6 about 21 000: the TC model's minimal hops).
-        let cfg = EventConfig {
-            max_events: Some(
-                (EVENTS_PER_PARTICLE as f64 * (self.h_over_d / 14.0).max(1.0)) as u64
-                    * self.n as u64
-                    + 2_000_000,
-            ),
-            ..EventConfig::default()
-        };
-        let mut engine = EventEngine::new(system, cfg, observe, stop).map_err(|e| e.to_string())?;
-        let out = engine.run().map_err(|e| e.to_string())?;
-        let summary = RunSummary::from_observations(&out.observations, h_init);
-        Ok(Run {
-            obs: out.observations,
-            summary,
-            h_init,
-            events: out.events,
-            wall_s: out.wall_s,
-            still_inside: out.still_inside,
-        })
-    }
-}
-
-impl Percolation {
-    /// The facade scene with this scene's bed, blob, restitutions, sampling and cap.
-    pub fn soft_scene(&self) -> tamis::scene::Scene {
-        let mut s = tamis::scene::Scene::thesis_default();
-        s.bed = tamis::scene::BedSpec::Powell {
+    /// The facade scene: the thesis defaults with this description's engine, bed, blob,
+    /// restitutions, seeds, sampling, cap, time-step divisor and event budget.
+    pub fn scene(&self) -> Scene {
+        let mut s = Scene::thesis_default();
+        s.engine = self.engine;
+        s.bed = BedSpec::Powell {
             diameter: BED_D,
             height_over_d: self.h_over_d,
             lateral_over_d: self.lateral_over_d,
@@ -232,27 +144,33 @@ impl Percolation {
         let b = &mut s.blobs[0];
         b.count = self.n as i64;
         b.diameter = self.d();
-        b.seed = self.seed.wrapping_add(1_000_003);
+        s.reseed(self.seed);
         s.contact.e_pg = self.e_pg;
         s.contact.e_pp = self.e_pp;
         s.observers.sample_interval = self.sample_interval;
         s.stop.time_cap = self.time_cap;
         s.dt_divisor = self.dt_divisor;
+        // A budget of events: a run that grinds through tiny intervals without stalling
+        // outright fails with a clear message instead of holding the report.
+        s.event.max_events_per_particle =
+            Some((EVENTS_PER_PARTICLE as f64 * (self.h_over_d / 14.0).max(1.0)) as u64);
         s
     }
 
-    fn run_soft(&self) -> Result<Run, String> {
-        let built = self.soft_scene().build().map_err(|e| e.to_string())?;
-        let (out, _) = tamis::percolation::run_soft(&built).map_err(|e| e.to_string())?;
-        let h_init = h_init(built.bed_top, BED_D);
-        let summary = RunSummary::from_observations(&out.observations, h_init);
+    /// Builds the scene and runs it on its engine.
+    pub fn run(&self) -> Result<Run, String> {
+        let built = self.scene().build().map_err(|e| e.to_string())?;
+        let h_init = built
+            .h_init()
+            .ok_or("the scene has no first-passage plane")?;
+        let (out, _) = built.run().map_err(|e| e.to_string())?;
         Ok(Run {
-            still_inside: out.system.particles.len() - out.observations.trapped.len(),
-            obs: out.observations,
-            summary,
+            summary: RunSummary::from_observations(out.observations(), h_init),
             h_init,
-            events: out.stats.steps,
-            wall_s: out.stats.wall(),
+            events: out.work(),
+            wall_s: out.wall_s(),
+            still_inside: out.still_inside(),
+            obs: out.observations().clone(),
         })
     }
 }
@@ -380,4 +298,36 @@ pub fn combine(v: &[Estimate]) -> Option<Estimate> {
         0.0
     };
     Some(Estimate::new(mean, within.max(between)))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn both_engines_get_the_same_facade_scene() {
+        let p = Percolation {
+            h_over_d: 3.0,
+            lateral_over_d: 5.0,
+            time_cap: 2.0,
+            ..Percolation::thesis(20, 3)
+        };
+        let (event, soft) = (p.scene(), p.soft().scene());
+        assert_eq!(event.engine, EngineKind::Event);
+        assert_eq!(
+            Scene {
+                engine: EngineKind::Soft,
+                ..event.clone()
+            },
+            soft
+        );
+        let (be, bs) = (event.build().unwrap(), soft.build().unwrap());
+        assert_eq!(be.system, bs.system);
+        assert_eq!(be.h_init(), bs.h_init());
+        assert_eq!(be.event.max_events, Some(30_000 * 20 + 2_000_000));
+        let r = p.run().unwrap();
+        assert_eq!(r.obs.released, 20);
+        assert_eq!(Some(r.h_init), be.h_init());
+        assert!(r.events > 0 && r.obs.exits.len() + r.obs.trapped.len() + r.still_inside == 20);
+    }
 }
