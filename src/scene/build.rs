@@ -71,7 +71,7 @@ impl Scene {
             bed,
             file_particles,
             warning,
-        } = self.bed(choices.rotation)?;
+        } = self.build_bed(choices.rotation)?;
         if bed.is_empty() {
             return Err(invalid("bed (sphere count)", 0.0, "the bed has no spheres"));
         }
@@ -81,7 +81,7 @@ impl Scene {
             Some(fp) if self.blobs.is_empty() => {
                 Self::file_particles(fp, bed_top, choices.rotation)?
             }
-            _ => self.blobs(&domain, &bed, bed_top, bed_d, choices.rotation)?,
+            _ => self.place_blobs(&domain, &bed, bed_top, bed_d, choices.rotation)?,
         };
         let particles = placed.particles;
         let d = particles
@@ -317,7 +317,7 @@ impl Scene {
     }
 
     /// The fixed bed and its box (and a data file's mobile particles).
-    fn bed(&self, rotation: bool) -> Result<BedPart, SceneError> {
+    fn build_bed(&self, rotation: bool) -> Result<BedPart, SceneError> {
         match &self.bed {
             BedSpec::Powell {
                 diameter,
@@ -396,7 +396,7 @@ impl Scene {
 
     /// The blobs (one, or two `blob_separation` apart along x), each clear of the bed; ids
     /// run from 0 through the blobs in order, materials are 1 + the blob's particle material.
-    fn blobs(
+    fn place_blobs(
         &self,
         domain: &Domain,
         bed: &Bed,
