@@ -187,7 +187,7 @@ impl EngineKind {
 /// production ED (Lominé 2007 §3.4): TC model with t_c = 1e-6 s, the rest rule after 64
 /// low-speed collisions, quartic roots by isolation, the "either" TC pair rule, no
 /// particle–particle collisions through the periodic boundary, no event budget. Hard spheres
-/// without friction or rotation: [`crate::percolation::run_event`] drops both.
+/// without friction or rotation: [`crate::percolation::event_engine`] drops both.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct EventSpec {

@@ -170,7 +170,7 @@ impl Percolation {
             events: out.work(),
             wall_s: out.wall_s(),
             still_inside: out.still_inside(),
-            obs: out.observations().clone(),
+            obs: out.into_observations(),
         })
     }
 }
