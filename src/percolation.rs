@@ -9,11 +9,12 @@
 
 use serde::{Deserialize, Serialize};
 use tamis_analysis::window::WindowOptions;
-use tamis_core::Observations;
+use tamis_core::{Observations, Observer};
 use tamis_event::{EventEngine, EventError, EventOutcome};
 use tamis_soft::{RunStats, SoftError, SoftOutcome};
 use thiserror::Error;
 
+use crate::observers::progress::Progress;
 use crate::scene::{BuiltScene, EngineKind};
 
 /// Why a run failed, by engine.
@@ -239,15 +240,14 @@ pub fn analyse(
     }
 }
 
-/// Runs an engine in chunks of `every` steps, at most `budget` steps in all (then the outcome
-/// stops with `StepBudget`), printing a progress line after each chunk with `progress`.
-struct Chunked {
-    every: u64,
+/// Runs a soft engine for at most `budget` steps reporting to `obs`, then ends the run (a run
+/// whose budget ran out ends with `StepBudget`).
+struct SoftWith<'o, O: ?Sized> {
     budget: u64,
-    progress: bool,
+    obs: &'o mut O,
 }
 
-impl tamis_soft::EngineVisitor for Chunked {
+impl<O: Observer + Send + ?Sized> tamis_soft::EngineVisitor for SoftWith<'_, O> {
     type Output = SoftOutcome;
     fn visit<
         N: tamis_contact::NormalLaw,
@@ -258,30 +258,38 @@ impl tamis_soft::EngineVisitor for Chunked {
         self,
         mut engine: tamis_soft::Engine<N, T, I, PP>,
     ) -> Result<SoftOutcome, SoftError> {
-        let mut left = self.budget;
-        loop {
-            let n = self.every.min(left);
-            let r = engine.run_steps(n)?;
-            left -= n;
-            if r != tamis_soft::StopReason::StepBudget || left == 0 {
-                return engine.finish(r);
-            }
-            if self.progress {
-                let o = engine.observations();
-                eprintln!(
-                    "t = {:.3} s: {} inside, {} exited, {:.1} ns/particle-step",
-                    engine.time(),
-                    engine.len(),
-                    o.exits.len(),
-                    engine.stats().ns_per_particle_step()
-                );
-            }
-        }
+        let stop = engine.run_steps_with(self.budget, self.obs)?;
+        engine.finish_with(stop, self.obs)
     }
 }
 
+/// Runs a built scene with the soft-sphere engine for at most `max_steps` steps (or to its
+/// stop rule), reporting to `obs` as well as to the standard recorder, and summarises it.
+///
+/// # Errors
+/// [`SoftError`] from the engine.
+pub fn run_soft_with<O: Observer + Send + ?Sized>(
+    built: &BuiltScene,
+    max_steps: u64,
+    obs: &mut O,
+) -> Result<(SoftOutcome, Summary), SoftError> {
+    let out = tamis_soft::with_engine(
+        built.system.clone(),
+        &built.choice,
+        built.config,
+        SoftWith {
+            budget: max_steps,
+            obs,
+        },
+    )?;
+    Ok(summarise_soft(built, out))
+}
+
+/// Simulated time between two progress lines, s.
+pub const PROGRESS_INTERVAL: f64 = 0.1;
+
 /// Runs a built scene with the soft-sphere engine to its stop rule and summarises it; with
-/// `progress`, prints a progress line to stderr every 0.1 s of simulated time.
+/// `progress`, prints a progress line to stderr every [`PROGRESS_INTERVAL`] of simulated time.
 ///
 /// # Errors
 /// [`SoftError`] from the engine.
@@ -289,22 +297,12 @@ pub fn run_soft_progress(
     built: &BuiltScene,
     progress: bool,
 ) -> Result<(SoftOutcome, Summary), SoftError> {
-    let out = if progress {
-        let every_steps = ((0.1 / built.config.dt).ceil() as u64).max(1);
-        tamis_soft::with_engine(
-            built.system.clone(),
-            &built.choice,
-            built.config,
-            Chunked {
-                every: every_steps,
-                budget: u64::MAX,
-                progress: true,
-            },
-        )?
+    if progress {
+        let mut p = Progress::new(built.system.time, PROGRESS_INTERVAL, std::io::stderr());
+        run_soft_with(built, u64::MAX, &mut p)
     } else {
-        tamis_soft::run(built.system.clone(), &built.choice, built.config)?
-    };
-    Ok(summarise_soft(built, out))
+        run_soft_with(built, u64::MAX, &mut ())
+    }
 }
 
 /// The soft engine's outcome with its summary (the particles still inside and not trapped
@@ -357,7 +355,18 @@ pub fn event_engine(built: &BuiltScene) -> Result<EventEngine, EventError> {
 /// # Errors
 /// [`EventError`] from the engine (a stall, the event budget, an initial overlap…).
 pub fn run_event(built: &BuiltScene) -> Result<(EventOutcome, Summary), EventError> {
-    let out = event_engine(built)?.run()?;
+    run_event_with(built, &mut ())
+}
+
+/// [`run_event`], reporting to `obs` as well as to the standard recorder.
+///
+/// # Errors
+/// As [`run_event`].
+pub fn run_event_with<O: Observer + ?Sized>(
+    built: &BuiltScene,
+    obs: &mut O,
+) -> Result<(EventOutcome, Summary), EventError> {
+    let out = event_engine(built)?.run_with(obs)?;
     let stats = RunStats {
         steps: out.events,
         particle_steps: out.events,
@@ -369,7 +378,7 @@ pub fn run_event(built: &BuiltScene) -> Result<(EventOutcome, Summary), EventErr
         built,
         &out.observations,
         out.still_inside,
-        "event run ended".into(),
+        format!("{:?}", out.stop),
         &stats,
         0.0,
         out.sim_time,
@@ -377,23 +386,40 @@ pub fn run_event(built: &BuiltScene) -> Result<(EventOutcome, Summary), EventErr
     Ok((out, summary))
 }
 
+/// Runs a built scene on its engine ([`BuiltScene::engine`]) to its stop rule, reporting to
+/// `obs` as well as to the standard recorder, and summarises it.
+///
+/// # Errors
+/// [`RunError`] from the engine.
+pub fn run_with<O: Observer + Send + ?Sized>(
+    built: &BuiltScene,
+    obs: &mut O,
+) -> Result<(Outcome, Summary), RunError> {
+    Ok(match built.engine {
+        EngineKind::Soft => {
+            let (out, s) = run_soft_with(built, u64::MAX, obs)?;
+            (Outcome::Soft(Box::new(out)), s)
+        }
+        EngineKind::Event => {
+            let (out, s) = run_event_with(built, obs)?;
+            (Outcome::Event(out), s)
+        }
+    })
+}
+
 /// Runs a built scene on its engine ([`BuiltScene::engine`]) to its stop rule and summarises
-/// it; with `progress`, the soft engine prints a progress line to stderr every 0.1 s of
-/// simulated time.
+/// it; with `progress`, prints a progress line to stderr every [`PROGRESS_INTERVAL`] of
+/// simulated time (either engine).
 ///
 /// # Errors
 /// [`RunError`] from the engine.
 pub fn run_progress(built: &BuiltScene, progress: bool) -> Result<(Outcome, Summary), RunError> {
-    Ok(match built.engine {
-        EngineKind::Soft => {
-            let (out, s) = run_soft_progress(built, progress)?;
-            (Outcome::Soft(Box::new(out)), s)
-        }
-        EngineKind::Event => {
-            let (out, s) = run_event(built)?;
-            (Outcome::Event(out), s)
-        }
-    })
+    if progress {
+        let mut p = Progress::new(built.system.time, PROGRESS_INTERVAL, std::io::stderr());
+        run_with(built, &mut p)
+    } else {
+        run_with(built, &mut ())
+    }
 }
 
 /// Runs a built scene on its engine to its stop rule and summarises it.
@@ -410,17 +436,7 @@ pub fn run(built: &BuiltScene) -> Result<(Outcome, Summary), RunError> {
 /// # Errors
 /// [`SoftError`] from the engine.
 pub fn run_soft_steps(built: &BuiltScene, steps: u64) -> Result<(SoftOutcome, Summary), SoftError> {
-    let out = tamis_soft::with_engine(
-        built.system.clone(),
-        &built.choice,
-        built.config,
-        Chunked {
-            every: steps,
-            budget: steps,
-            progress: false,
-        },
-    )?;
-    Ok(summarise_soft(built, out))
+    run_soft_with(built, steps, &mut ())
 }
 
 /// The peers' scene (`shared/peers/scenes/params.lmp`) on a data file: LSD as printed with

@@ -17,12 +17,21 @@ pub mod two_body;
 /// Why a cross-code case could not be set up, run or read back.
 #[derive(Debug, thiserror::Error)]
 pub enum PeerError {
-    /// The case's parameters or state are invalid.
+    /// The case's set-up is impossible (e.g. a data file without the requested atom).
     #[error("case: {0}")]
     Case(String),
+    /// The shared model rejected a material or state.
+    #[error(transparent)]
+    Core(#[from] tamis_core::CoreError),
+    /// A contact-law derivation rejected the case's parameters.
+    #[error(transparent)]
+    Contact(#[from] tamis_contact::ContactError),
     /// The soft engine failed.
     #[error(transparent)]
     Soft(#[from] tamis_soft::SoftError),
+    /// The event engine failed.
+    #[error(transparent)]
+    Event(#[from] tamis_event::EventError),
     /// A peer's output could not be read.
     #[error("peer output: {0}")]
     Parse(String),

@@ -286,12 +286,10 @@ pub fn run_soft(built: &BuiltScene) -> Result<Arrivals, PeerError> {
 /// [`crate::percolation::event_engine`]) and returns its arrivals.
 ///
 /// # Errors
-/// [`PeerError::Case`] with the engine's message.
+/// [`PeerError::Event`] from the engine.
 pub fn run_event(built: &BuiltScene) -> Result<Arrivals, PeerError> {
     let n = built.system.particles.len();
-    let out = crate::percolation::event_engine(built)
-        .and_then(|mut engine| engine.run())
-        .map_err(|e| PeerError::Case(format!("event engine: {e}")))?;
+    let out = crate::percolation::event_engine(built)?.run()?;
     let times: Vec<(u32, f64)> = out
         .observations
         .exits

@@ -338,8 +338,7 @@ impl Case {
     /// [`PeerError`] if the contact parameters are invalid.
     pub fn gamma_n(&self) -> Result<f64, PeerError> {
         let m = self.effective_mass();
-        let nu = tamis_contact::derive::lsd_damping(self.restitution(), K_N, m)
-            .map_err(|e| PeerError::Case(e.to_string()))?;
+        let nu = tamis_contact::derive::lsd_damping(self.restitution(), K_N, m)?;
         Ok(nu / m)
     }
 
@@ -556,13 +555,10 @@ impl Case {
     /// # Errors
     /// [`PeerError`] if the state is invalid.
     pub fn system(&self) -> Result<System, PeerError> {
-        let err = |e: tamis_core::CoreError| PeerError::Case(e.to_string());
-        let domain = Domain::new(DVec3::splat(-HALF_BOX), DVec3::splat(HALF_BOX), [false; 3])
-            .map_err(err)?;
-        let steel = Material::new("steel", RHO_SMALL, 210e9, 0.3).map_err(err)?;
-        let glass = Material::new("glass", RHO_GRAIN, 63e9, 0.23).map_err(err)?;
-        let materials =
-            MaterialTable::new(vec![steel, glass], PairProps::smooth(E_PP)).map_err(err)?;
+        let domain = Domain::new(DVec3::splat(-HALF_BOX), DVec3::splat(HALF_BOX), [false; 3])?;
+        let steel = Material::new("steel", RHO_SMALL, 210e9, 0.3)?;
+        let glass = Material::new("glass", RHO_GRAIN, 63e9, 0.23)?;
+        let materials = MaterialTable::new(vec![steel, glass], PairProps::smooth(E_PP))?;
         let mut bed = Bed::new();
         let mut particles = Particles::new(self.mu > 0.0);
         for (i, b) in self.bodies.iter().enumerate() {

@@ -126,6 +126,8 @@ pub fn with_engine<V: EngineVisitor>(
 ) -> Result<V::Output, SoftError> {
     use NormalChoice as Nc;
     use TangentialChoice as Tc;
+    // Before the laws are derived: an impossible combination says so, not a law's parameter.
+    check_choice(choice)?;
     let (pg, pp) = (&choice.pg, &choice.pp);
     let c = choice.conventions;
     match (choice.laws.normal, choice.laws.tangential) {
@@ -259,11 +261,9 @@ fn pick<N: NormalLaw, T: TangentialLaw, R: RotationSet, V: EngineVisitor>(
     cfg: SoftConfig,
     visitor: V,
 ) -> Result<V::Output, SoftError> {
+    // `check_choice` has accepted the key and the rotation.
     let method = search_method(&choice.search)?;
     let rotation = choice.rotation.unwrap_or(T::NEEDS_ROTATION);
-    if rotation && !T::NEEDS_ROTATION {
-        return Err(SoftError::RotationWithoutFriction);
-    }
     R::dispatch(
         choice.particle_contacts,
         rotation,
@@ -298,8 +298,8 @@ fn scheme_not_in_registry(scheme: Scheme) -> SoftError {
 
 /// Checks, without building anything, that `choice` is a combination the registry holds: a
 /// known neighbour-search key, an integrator of [`SCHEMES`], rotation only with a tangential
-/// law that exerts torques. [`with_engine`] makes the same checks; a scene builder calls this
-/// to reject a choice before any work starts.
+/// law that exerts torques. [`with_engine`] starts with it; a caller that builds a state first
+/// calls it to reject a choice before any work starts.
 ///
 /// # Errors
 /// [`SoftError::UnknownSearch`], [`SoftError::SchemeNotInRegistry`] or

@@ -33,8 +33,6 @@ use tamis::scene::{BedSpec, BlobSpec, EngineKind, Scene};
 use tamis_analysis::Estimate;
 use tamis_analysis::geometry::crowding_number;
 use tamis_analysis::mixing::{Plateau, mixing_plateau};
-use tamis_core::{DVec3, Observer, View};
-use tamis_event::{EventEngine, EventKindRecord};
 
 use super::Ctx;
 use super::plot::{self, Axes, Series};
@@ -151,24 +149,7 @@ impl Mixer {
         let mut obs = MixingIndex::two_blobs(&built, self.sample_interval)
             .ok_or("the mixing scene has two blobs")?;
         let mut eng = tamis::percolation::event_engine(&built).map_err(|e| e.to_string())?;
-        // Stand-in for `eng.run_with(&mut obs)`, which the event engine does not have yet: step
-        // event by event, hand the observer the particles at each of its sample times and the
-        // first exit, and stop when it asks. With `run_with` this loop is that one call.
-        let mut snap = Snapshot::default();
-        while !obs.stop_requested() {
-            let Some(rec) = eng.step().map_err(|e| e.to_string())? else {
-                break;
-            };
-            while obs.next_sample() < rec.time {
-                let ts = obs.next_sample();
-                obs.sample(&snap.at(&eng, ts));
-            }
-            if matches!(rec.kind, EventKindRecord::Exit { .. })
-                && let Some(exit) = eng.observations().exits.last()
-            {
-                obs.exit(exit);
-            }
-        }
+        let out = eng.run_with(&mut obs).map_err(|e| e.to_string())?;
         if let Some((ts, e)) = obs.failure() {
             return Err(format!("mixing index at t = {ts} s: {e}"));
         }
@@ -181,49 +162,12 @@ impl Mixer {
                 .last_state()
                 .map_or(f64::NAN, |s| s.particles_per_sample),
             first_exit: obs.first_exit(),
-            events: eng.event_mix().total(),
+            events: out.event_mix.total(),
             wall_s: 0.0,
             plateau,
             t,
             m,
         })
-    }
-}
-
-/// The columns of a [`View`] of an event engine at one instant (free flight of every particle
-/// from its last event), reused between samples.
-#[derive(Default)]
-struct Snapshot {
-    id: Vec<u32>,
-    pos: Vec<DVec3>,
-    vel: Vec<DVec3>,
-    radius: Vec<f64>,
-    resting: Vec<bool>,
-}
-
-impl Snapshot {
-    fn at(&mut self, eng: &EventEngine, t: f64) -> View<'_> {
-        self.id.clear();
-        self.pos.clear();
-        self.vel.clear();
-        self.radius.clear();
-        self.resting.clear();
-        for i in 0..eng.len() {
-            let (p, v) = eng.state_at(i, t);
-            self.id.push(eng.particle_id(i));
-            self.pos.push(p);
-            self.vel.push(v);
-            self.radius.push(eng.radius_mass(i).0);
-            self.resting.push(eng.is_resting(i));
-        }
-        View {
-            time: t,
-            id: &self.id,
-            pos: &self.pos,
-            vel: &self.vel,
-            radius: &self.radius,
-            resting: &self.resting,
-        }
     }
 }
 
