@@ -4,18 +4,18 @@
 //! One step:
 //! 1. `I::predict` moves the mobile particles to the force point;
 //! 2. the contact lists are brought up to date as the neighbour search's own
-//!    [`RebuildPolicy`](tamis_broadphase::RebuildPolicy) says (an exact search at every step, a
+//!    [`RebuildPolicy`] says (an exact search at every step, a
 //!    Verlet list when a particle moved past its threshold); new candidates are re-filed into
 //!    per-particle lists sorted by partner, with their periodic shift, carrying each contact's
-//!    history over by (particle id, partner) — [`lists`];
+//!    history over by (particle id, partner) — `engine/lists.rs`;
 //! 3. pair forces: each particle sums gravity, its bed contacts (law `pg`, the grain fixed with
 //!    infinite mass) and, with `PP`, its particle contacts (law `pp`) over its **own** list in
 //!    a fixed (sorted) order — fixed-size chunks of particles run on rayon workers, so the
-//!    result is bit-identical whatever the thread count — [`forces`];
+//!    result is bit-identical whatever the thread count — `engine/forces.rs`;
 //! 4. `I::correct` completes the step;
 //! 5. observers: exit plane (`z − r ≤ floor`: record, swap-remove), first passage, samples,
 //!    rest checks for the trapping rule, every record through the [`Observer`] seam —
-//!    [`observe`].
+//!    `engine/observe.rs`.
 //!
 //! Bed grains are never integrated. Positions are not wrapped (the lateral images are
 //! resolved when the lists are built, each list entry carrying its periodic shift), so exit
