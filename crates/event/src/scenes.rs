@@ -1,15 +1,19 @@
-//! Seeded random closed scenes: fixed spheres and moving particles placed without overlap in a
-//! laterally periodic box. Shared by the invariant tests (energy, overlaps, momentum) and the
-//! `energy_drift` example, which runs the same kind of scene at scale.
+//! Scenes of the event engine's own checks, which are not percolation scenes (those come from
+//! `tamis::scene::Scene`): seeded random closed boxes of fixed spheres and moving particles
+//! placed without overlap, shared by the invariant tests (energy, overlaps, momentum) and the
+//! `energy_drift` example; and the [`BouncingBall`] of the collision-rule and TC checks, shared
+//! by the bouncing-ball tests and `cargo xtask validate`'s inelastic-collapse figure.
 
 use std::ops::Range;
 
 use glam::DVec3;
 use rand::{RngExt, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
-use tamis_core::{Bed, Domain, Material, MaterialTable, PairProps, Particles, System};
+use tamis_core::{
+    Bed, Domain, Material, MaterialTable, ObserverConfig, PairProps, Particles, StopRule, System,
+};
 
-use crate::EventError;
+use crate::{EventConfig, EventEngine, EventError, Plane};
 
 /// A random box: `grains` fixed spheres (material 1, glass) of radius `grain_radius` with
 /// centres at heights in `grain_z`, then `particles` steel spheres (material 0) of radius
@@ -171,6 +175,107 @@ fn out_of_range(what: &str, value: f64, min: f64, max: f64) -> EventError {
         value,
         min,
         max,
+    }
+}
+
+/// What a [`BouncingBall`] bounces on.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Support {
+    /// A reflecting plane at height `z`, m.
+    Plane {
+        /// Height of the plane, m.
+        z: f64,
+    },
+    /// The apex of a fixed sphere of radius `radius` centred at height `centre_z`, m.
+    SphereApex {
+        /// Height of the sphere's centre, m.
+        centre_z: f64,
+        /// Its radius, m.
+        radius: f64,
+    },
+}
+
+impl Support {
+    /// Height of the support's top, m.
+    pub fn top(self) -> f64 {
+        match self {
+            Support::Plane { z } => z,
+            Support::SphereApex { centre_z, radius } => centre_z + radius,
+        }
+    }
+}
+
+/// A steel ball (material 0) released at rest `drop_height` above a glass support (material 1)
+/// in the middle of a 0.1 m × 0.1 m periodic base, 0.2 m tall: the checks of the collision rule
+/// against the bouncing-ball closed forms and of the TC model (Lominé 2007 §3.4.4,
+/// (3.14)–(3.17)). Nothing exits (the exit floor is 1 m below the support); the run ends at the
+/// rest rule, a stall or `time_cap`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BouncingBall {
+    /// Ball radius, m.
+    pub radius: f64,
+    /// Gap between the ball's bottom and the support's top at release, m.
+    pub drop_height: f64,
+    /// Ball–support restitution.
+    pub restitution: f64,
+    /// What it bounces on.
+    pub support: Support,
+    /// Engine settings (TC duration, rest rule…); a plane support sets `plane`.
+    pub config: EventConfig,
+    /// Simulated-time cap, s.
+    pub time_cap: f64,
+}
+
+impl BouncingBall {
+    /// The engine, ready to run.
+    ///
+    /// # Errors
+    /// [`EventError`] for an invalid restitution, geometry or engine setting.
+    pub fn engine(&self) -> Result<EventEngine, EventError> {
+        let mut materials = MaterialTable::new(
+            vec![Material::steel(), Material::glass()],
+            PairProps::smooth(self.restitution),
+        )?;
+        materials.set_pair(0, 1, PairProps::smooth(self.restitution))?;
+        let mut bed = Bed::new();
+        let mut config = self.config;
+        let (side, height) = (0.1, 0.2);
+        match self.support {
+            Support::Plane { z } => config.plane = Some(Plane { z, material: 1 }),
+            Support::SphereApex { centre_z, radius } => {
+                bed.push(DVec3::new(0.5 * side, 0.5 * side, centre_z), radius, 1);
+            }
+        }
+        let mut particles = Particles::new(false);
+        let r = self.radius;
+        particles.push(
+            0,
+            DVec3::new(
+                0.5 * side,
+                0.5 * side,
+                self.support.top() + r + self.drop_height,
+            ),
+            DVec3::ZERO,
+            r,
+            Material::steel().sphere_mass(r),
+            0,
+        );
+        let system = System {
+            domain: Domain::laterally_periodic(side, side, height)?,
+            materials,
+            bed,
+            particles,
+            time: 0.0,
+        };
+        let observe = ObserverConfig {
+            exit_floor_z: self.support.top() - 1.0,
+            ..ObserverConfig::none()
+        };
+        let stop = StopRule {
+            time_cap: self.time_cap,
+            ..StopRule::default()
+        };
+        EventEngine::new(system, config, observe, stop)
     }
 }
 

@@ -1,10 +1,7 @@
 //! Bouncing ball on a plane and on the apex of a fixed sphere (thesis (3.14)–(3.16)).
 
-mod common;
-
-use common::*;
-use tamis_core::{Bed, DVec3, Particles, StopRule};
-use tamis_event::{EventConfig, EventEngine, EventError, EventKindRecord, Plane, RestRule};
+use tamis_event::scenes::{BouncingBall, Support};
+use tamis_event::{EventConfig, EventEngine, EventError, EventKindRecord, RestRule};
 
 const G: f64 = 9.81;
 const R: f64 = 1e-3;
@@ -12,40 +9,28 @@ const H0: f64 = 0.05;
 
 /// Builds the scene: a ball released at rest H0 above its support (plane or sphere apex).
 fn engine(on_sphere: bool, e: f64, t_c: f64, rest: bool, time_cap: f64) -> EventEngine {
-    let mut bed = Bed::new();
-    let mut parts = Particles::new(false);
-    let mut cfg = EventConfig {
-        t_c,
-        rest: rest.then(RestRule::default),
-        ..EventConfig::default()
-    };
-    let support_top;
-    if on_sphere {
-        let big = 0.01;
-        bed.push(DVec3::new(0.05, 0.05, 0.02), big, 1);
-        support_top = 0.02 + big;
+    let support = if on_sphere {
+        Support::SphereApex {
+            centre_z: 0.02,
+            radius: 0.01,
+        }
     } else {
-        cfg.plane = Some(Plane {
-            z: 0.02,
-            material: 1,
-        });
-        support_top = 0.02;
-    }
-    particle(
-        &mut parts,
-        0,
-        DVec3::new(0.05, 0.05, support_top + R + H0),
-        DVec3::ZERO,
-        R,
-    );
-    let sys = system(0.1, 0.2, materials(0.99, e), bed, parts);
-    let observe = exits_below(0.0);
-    let stop = StopRule {
-        time_cap,
-        rest_speed: 1e-3,
-        rest_time: 0.5,
+        Support::Plane { z: 0.02 }
     };
-    EventEngine::new(sys, cfg, observe, stop).unwrap()
+    BouncingBall {
+        radius: R,
+        drop_height: H0,
+        restitution: e,
+        support,
+        config: EventConfig {
+            t_c,
+            rest: rest.then(RestRule::default),
+            ..EventConfig::default()
+        },
+        time_cap,
+    }
+    .engine()
+    .unwrap()
 }
 
 fn is_impact(k: &EventKindRecord) -> bool {

@@ -7,16 +7,12 @@
 //! ≈ k_max (3.16) inelastic bounces.
 //!
 //! This is a check of the engine's collision rule, not a percolation run: one ball, no bed, a
-//! reflecting plane and the rest rule off, none of which a `tamis::scene::Scene` describes.
-//! So it builds its one-particle `System` from `tamis_core` and drives the `EventEngine`
-//! event by event itself (it needs every impact record), and nothing here comes from
-//! `tamis_packing`.
+//! reflecting plane and the rest rule off, none of which a `tamis::scene::Scene` describes. The
+//! scene is the event crate's own `tamis_event::scenes::BouncingBall` (the one its
+//! bouncing-ball tests use); this file drives it event by event (it needs every impact record).
 
-use tamis_core::{
-    Bed, DVec3, Domain, Material, MaterialTable, ObserverConfig, PairProps, Particles, StopRule,
-    System,
-};
-use tamis_event::{EventConfig, EventEngine, EventKindRecord, Plane};
+use tamis_event::scenes::{BouncingBall, Support};
+use tamis_event::{EventConfig, EventEngine, EventKindRecord};
 
 use super::Ctx;
 use super::plot::{self, Axes, Series};
@@ -40,49 +36,20 @@ struct Bounces {
 }
 
 fn engine(e: f64, t_c: f64) -> Result<EventEngine, String> {
-    let s = |e: tamis_core::CoreError| e.to_string();
-    let mut mats = MaterialTable::new(
-        vec![Material::steel(), Material::glass()],
-        PairProps::smooth(e),
-    )
-    .map_err(s)?;
-    mats.set_pair(0, 1, PairProps::smooth(e)).map_err(s)?;
-    let mut parts = Particles::new(false);
-    let steel = Material::steel();
-    parts.push(
-        0,
-        DVec3::new(0.05, 0.05, R + H0),
-        DVec3::ZERO,
-        R,
-        steel.sphere_mass(R),
-        0,
-    );
-    let system = System {
-        domain: Domain::laterally_periodic(0.1, 0.1, 0.2).map_err(s)?,
-        materials: mats,
-        bed: Bed::new(),
-        particles: parts,
-        time: 0.0,
-    };
-    let cfg = EventConfig {
-        t_c,
-        rest: None,
-        plane: Some(Plane {
-            z: 0.0,
-            material: 1,
-        }),
-        ..EventConfig::default()
-    };
-    let observe = ObserverConfig {
-        sample_interval: f64::INFINITY,
-        passage_z: None,
-        exit_floor_z: -1.0,
-    };
-    let stop = StopRule {
+    BouncingBall {
+        radius: R,
+        drop_height: H0,
+        restitution: e,
+        support: Support::Plane { z: 0.0 },
+        config: EventConfig {
+            t_c,
+            rest: None,
+            ..EventConfig::default()
+        },
         time_cap: 10.0,
-        ..StopRule::default()
-    };
-    EventEngine::new(system, cfg, observe, stop).map_err(|e| e.to_string())
+    }
+    .engine()
+    .map_err(|e| e.to_string())
 }
 
 /// Steps until `max_impacts` impacts, the end of the run or an error (recorded, not raised:
