@@ -7,22 +7,14 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use tamis::observers::profile::ConcentrationProfile;
-use tamis::scene::{BedSpec, BuiltScene, Scene};
+use tamis::scene::{BuiltScene, Scene};
 use tamis_contact::{NormalLaw, TangentialLaw};
 use tamis_core::Observer;
 use tamis_integrate::Integrator;
 use tamis_soft::{Engine, EngineVisitor, SoftError};
 
 fn built(friction: bool, rotation: Option<bool>, contacts: bool) -> BuiltScene {
-    let mut s = Scene::thesis_default();
-    s.bed = BedSpec::Powell {
-        diameter: 0.016,
-        height_over_d: 4.0,
-        lateral_over_d: 6.0,
-        dispersion: 0.05,
-        seed: 1,
-    };
-    s.blobs[0].count = 1000;
+    let mut s = Scene::small(4.0, 6.0, 1000);
     s.blobs[0].gap = Some(0.0005);
     s.blobs[0].velocity = [0.0, 0.0, -1.0];
     s.effects.friction = friction;

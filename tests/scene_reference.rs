@@ -2,7 +2,7 @@
 //! smaller variant) gives bit for bit the reference system, engine choices, run settings and
 //! contact time recorded below from the scene builder before it was split into steps.
 
-use tamis::scene::{BedSpec, BuiltScene, Scene};
+use tamis::scene::{BuiltScene, Scene};
 
 /// FNV-1a, 64 bits: a dependency-free digest of the encoded system.
 fn fnv1a(bytes: &[u8]) -> u64 {
@@ -34,16 +34,7 @@ fn fingerprint(b: &BuiltScene) -> (u64, String, String, [u64; 6]) {
 }
 
 fn small() -> Scene {
-    let mut s = Scene::thesis_default();
-    s.bed = BedSpec::Powell {
-        diameter: 0.016,
-        height_over_d: 3.0,
-        lateral_over_d: 5.0,
-        dispersion: 0.05,
-        seed: 1,
-    };
-    s.blobs[0].count = 50;
-    s
+    Scene::small(3.0, 5.0, 50)
 }
 
 /// Two blobs side by side (chapter 5), frictionless, on a smaller bed.

@@ -298,15 +298,7 @@ mod tests {
 
     #[test]
     fn a_two_blob_scene_gives_the_species_and_masses_of_its_blobs() {
-        let mut s = crate::scene::Scene::thesis_default();
-        s.bed = crate::scene::BedSpec::Powell {
-            diameter: 0.016,
-            height_over_d: 3.0,
-            lateral_over_d: 5.0,
-            dispersion: 0.05,
-            seed: 1,
-        };
-        s.blobs[0].count = 30;
+        let mut s = crate::scene::Scene::small(3.0, 5.0, 30);
         let mut b = s.blobs[0].clone();
         b.count = 101;
         b.diameter = 0.0016 / 1.5;

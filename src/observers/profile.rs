@@ -160,15 +160,7 @@ mod tests {
         use tamis_integrate::Integrator;
         use tamis_soft::{Engine, EngineVisitor, SoftError, SoftOutcome};
 
-        let mut s = crate::scene::Scene::thesis_default();
-        s.bed = crate::scene::BedSpec::Powell {
-            diameter: 0.016,
-            height_over_d: 3.0,
-            lateral_over_d: 5.0,
-            dispersion: 0.05,
-            seed: 1,
-        };
-        s.blobs[0].count = 60;
+        let mut s = crate::scene::Scene::small(3.0, 5.0, 60);
         s.observers.sample_interval = 0.01;
         s.stop.time_cap = 0.12;
         let built = s.build().unwrap();

@@ -409,6 +409,24 @@ impl Scene {
         }
     }
 
+    /// [`Scene::thesis_default`] on a smaller Powell bed — `height_over_d` × `lateral_over_d`²
+    /// bed diameters, the same D, dispersion and seed — with `particles` particles: the scene
+    /// of tests, benches and quick checks.
+    pub fn small(height_over_d: f64, lateral_over_d: f64, particles: i64) -> Self {
+        let mut s = Self::thesis_default();
+        if let BedSpec::Powell {
+            height_over_d: h,
+            lateral_over_d: l,
+            ..
+        } = &mut s.bed
+        {
+            *h = height_over_d;
+            *l = lateral_over_d;
+        }
+        s.blobs[0].count = particles;
+        s
+    }
+
     /// Sets every random seed of the scene from one: the Powell bed's seed is `seed`, blob k's
     /// is `seed · 1_000_003 + k + 1` (so one "seed 1" means the same bed and blobs in every
     /// driver, and blobs never share a seed with each other or with a nearby bed seed). A

@@ -3,16 +3,7 @@
 use super::*;
 
 fn small() -> Scene {
-    let mut s = Scene::thesis_default();
-    s.bed = BedSpec::Powell {
-        diameter: 0.016,
-        height_over_d: 3.0,
-        lateral_over_d: 5.0,
-        dispersion: 0.05,
-        seed: 1,
-    };
-    s.blobs[0].count = 50;
-    s
+    Scene::small(3.0, 5.0, 50)
 }
 
 #[test]
