@@ -124,7 +124,8 @@ impl Default for EventConfig {
 
 impl EventConfig {
     /// Checks the values that need no system: t_c ≥ 0, gravity > 0, the overlap tolerance in
-    /// [0, 1], the stall rule's minimum interval ≥ 0 and a finite plane height (all finite).
+    /// [0, 1], the stall rule's minimum interval ≥ 0, a finite plane height (all finite) and at
+    /// least one collision for the rest rule.
     /// The engine checks the rest against the system at construction (restitution table, plane
     /// material, cell size against the largest particle).
     ///
@@ -142,6 +143,15 @@ impl EventConfig {
         )?;
         if let Some(pl) = self.plane {
             check_range("plane z (m)", pl.z, f64::MIN, f64::MAX)?;
+        }
+        // Zero collisions would put every particle to rest at its first collision.
+        if let Some(r) = self.rest {
+            check_range(
+                "rest rule collisions",
+                f64::from(r.collisions),
+                1.0,
+                f64::from(u32::MAX),
+            )?;
         }
         Ok(())
     }

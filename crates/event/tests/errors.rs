@@ -41,6 +41,32 @@ fn negative_tc() {
 }
 
 #[test]
+fn a_nan_or_zero_sample_interval_and_a_zero_collision_rest_rule_are_refused() {
+    let sys = || system(0.1, 0.2, materials(0.9, 0.8), Bed::new(), one_particle(0.1));
+    for iv in [f64::NAN, 0.0, -1e-3] {
+        let observe = ObserverConfig {
+            sample_interval: iv,
+            ..ObserverConfig::default()
+        };
+        let e = EventEngine::new(sys(), EventConfig::default(), observe, StopRule::default());
+        let msg = e.unwrap_err().to_string();
+        assert!(msg.contains("sample_interval"), "{iv}: {msg}");
+    }
+    // Infinity is the documented "no samples".
+    let none = ObserverConfig::none();
+    assert!(EventEngine::new(sys(), EventConfig::default(), none, StopRule::default()).is_ok());
+    let cfg = EventConfig {
+        rest: Some(tamis_event::RestRule { collisions: 0 }),
+        ..EventConfig::default()
+    };
+    let msg = build(sys(), cfg).unwrap_err().to_string();
+    assert!(
+        msg.contains("rest rule collisions") && msg.contains("= 0"),
+        "{msg}"
+    );
+}
+
+#[test]
 fn particle_outside_the_box() {
     let sys = system(0.1, 0.2, materials(0.9, 0.8), Bed::new(), one_particle(0.3));
     let msg = build(sys, EventConfig::default()).unwrap_err().to_string();

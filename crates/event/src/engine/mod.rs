@@ -661,7 +661,7 @@ fn min_cell(r_max: f64) -> f64 {
 }
 
 /// The checks of [`EventEngine::new`] that need the system and observers besides
-/// [`EventConfig::validate`]: a finite exit floor, a domain periodic in x and y only, every
+/// [`EventConfig::validate`]: a finite exit floor, a positive sample interval, a domain periodic in x and y only, every
 /// restitution of the material table in range, the plane's material, and a cell at least one
 /// particle diameter wide.
 fn validate_for(
@@ -670,6 +670,17 @@ fn validate_for(
     observe: &ObserverConfig,
 ) -> Result<(), EventError> {
     check_range("exit floor z (m)", observe.exit_floor_z, f64::MIN, f64::MAX)?;
+    // Infinity means "no samples"; NaN or a non-positive interval is a mistake, not a request
+    // to sample nothing (the soft engine refuses it too).
+    let iv = observe.sample_interval;
+    if iv.is_nan() || iv <= 0.0 {
+        return Err(EventError::OutOfRange {
+            what: "observers sample_interval (s; infinity: no samples)".into(),
+            value: iv,
+            min: f64::MIN_POSITIVE,
+            max: f64::INFINITY,
+        });
+    }
     let per = system.domain.periodic();
     if !(per[0] && per[1] && !per[2]) {
         return Err(EventError::Domain(per));
