@@ -282,15 +282,7 @@ impl LammpsData {
             }
         }
         let domain = Domain::new(self.lo, self.hi, [true, true, false])?;
-        let system = System {
-            domain,
-            materials,
-            bed,
-            particles,
-            time: 0.0,
-        };
-        system.validate()?;
-        Ok(system)
+        Ok(System::new(domain, materials, bed, particles)?)
     }
 
     /// Builds a data file from a [`System`]: mobile particles get type `material + 1`, bed

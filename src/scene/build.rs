@@ -101,14 +101,7 @@ impl Scene {
         let config = self.soft_config(dt, d, bed_top, bed_d, &domain)?;
         let choice = self.run_choice(&choices, pg, pp);
         let event = self.event_config(particles.len());
-        let system = System {
-            domain,
-            materials,
-            bed,
-            particles,
-            time: 0.0,
-        };
-        system.validate()?;
+        let system = System::new(domain, materials, bed, particles)?;
         Ok(BuiltScene {
             system,
             engine: self.engine,

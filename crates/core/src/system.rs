@@ -21,6 +21,27 @@ pub struct System {
 }
 
 impl System {
+    /// A validated system at time 0 ([`System::validate`]).
+    ///
+    /// # Errors
+    /// As [`System::validate`].
+    pub fn new(
+        domain: Domain,
+        materials: MaterialTable,
+        bed: Bed,
+        particles: Particles,
+    ) -> Result<Self, CoreError> {
+        let system = Self {
+            domain,
+            materials,
+            bed,
+            particles,
+            time: 0.0,
+        };
+        system.validate()?;
+        Ok(system)
+    }
+
     /// Checks storage, material ids, and that every sphere lies inside the domain along its
     /// non-periodic axes.
     ///
