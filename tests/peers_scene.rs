@@ -35,22 +35,6 @@ fn frictional() -> (Vec<Arrivals>, Vec<Arrivals>) {
     (cut(t), cut(l))
 }
 
-/// (mean cross-code KS, largest within-code KS, relative difference of the means).
-fn compare(t: &[Arrivals], l: &[Arrivals]) -> (f64, f64, f64) {
-    let x = scene::pairwise_ks(t, Some(l));
-    let within = scene::pairwise_ks(t, None)
-        .into_iter()
-        .chain(scene::pairwise_ks(l, None))
-        .fold(0.0, f64::max);
-    let (mt, _) = scene::ensemble_mean(t).unwrap();
-    let (ml, _) = scene::ensemble_mean(l).unwrap();
-    (
-        x.iter().sum::<f64>() / x.len() as f64,
-        within,
-        (mt - ml) / ml,
-    )
-}
-
 #[test]
 fn tamis_and_liggghts_agree_within_their_own_scatter() {
     let (t, l) = frictional();
@@ -58,7 +42,8 @@ fn tamis_and_liggghts_agree_within_their_own_scatter() {
         // Most spheres arrive in every run: the comparison rests on the whole distribution.
         assert!(a.times.len() >= 950, "{} arrivals", a.times.len());
     }
-    let (cross, within, dmean) = compare(&t, &l);
+    let c = scene::Comparison::new(&t, &l);
+    let (cross, within, dmean) = (c.cross_mean(), c.within_max(), c.relative_mean_difference());
     assert!(
         within > 0.0,
         "members differ: the ensembles carry chaotic scatter"
@@ -68,6 +53,12 @@ fn tamis_and_liggghts_agree_within_their_own_scatter() {
         "cross-code KS {cross} beyond the scatter {within}"
     );
     assert!(dmean.abs() < 0.02, "means differ by {dmean}");
+    assert_eq!(c.verdict(), scene::Verdict::Agree);
+    // Two members per code are too few to call it.
+    assert_eq!(
+        scene::Comparison::new(&t[..2], &l[..2]).verdict(),
+        scene::Verdict::Inconclusive
+    );
 }
 
 #[test]
@@ -80,13 +71,11 @@ fn arrivals_three_percent_later_are_told_apart() {
             ..a.clone()
         })
         .collect();
-    let (cross, within, dmean) = compare(&t, &late);
-    assert!(
-        cross > within || dmean.abs() >= 0.02,
-        "{cross} {within} {dmean}"
-    );
+    let c = scene::Comparison::new(&t, &late);
+    let (cross, within, dmean) = (c.cross_mean(), c.within_max(), c.relative_mean_difference());
     assert!(
         cross > within,
-        "a 3 % shift leaves the scatter: {cross} against {within}"
+        "a 3 % shift leaves the scatter: {cross} against {within} ({dmean})"
     );
+    assert_eq!(c.verdict(), scene::Verdict::Disagree);
 }

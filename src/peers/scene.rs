@@ -336,6 +336,89 @@ pub fn ensemble_mean(runs: &[Arrivals]) -> Option<(f64, f64)> {
     Some((mean, se))
 }
 
+/// What a comparison of two ensembles concludes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Verdict {
+    /// Too few members to measure the within-code scatter: fewer than three pairs in one
+    /// ensemble (three runs per code at least).
+    Inconclusive,
+    /// The mean cross-code KS distance lies within the largest within-code one and the means
+    /// are within [`MEAN_TOLERANCE`] of each other.
+    Agree,
+    /// Otherwise.
+    Disagree,
+}
+
+/// Relative difference of the ensemble means beyond which two codes disagree.
+pub const MEAN_TOLERANCE: f64 = 0.02;
+
+/// Two ensembles of arrivals (code `a` against code `b`) and the numbers the verdict rests on:
+/// the KS distances within each ensemble and across, and the ensemble means.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Comparison {
+    /// KS distances between the members of `a`, pair by pair.
+    pub within_a: Vec<f64>,
+    /// KS distances between the members of `b`.
+    pub within_b: Vec<f64>,
+    /// KS distances of every member of `a` to every member of `b`.
+    pub cross: Vec<f64>,
+    /// Mean and standard error of `a`'s member means, s (NaN when `a` has no arrival).
+    pub mean_a: (f64, f64),
+    /// Mean and standard error of `b`'s member means, s.
+    pub mean_b: (f64, f64),
+}
+
+impl Comparison {
+    /// Compares the ensembles `a` and `b` (cut to a common horizon by the caller).
+    pub fn new(a: &[Arrivals], b: &[Arrivals]) -> Self {
+        let nan = (f64::NAN, f64::NAN);
+        Self {
+            within_a: pairwise_ks(a, None),
+            within_b: pairwise_ks(b, None),
+            cross: pairwise_ks(a, Some(b)),
+            mean_a: ensemble_mean(a).unwrap_or(nan),
+            mean_b: ensemble_mean(b).unwrap_or(nan),
+        }
+    }
+
+    /// Mean cross-code KS distance (NaN without pairs).
+    pub fn cross_mean(&self) -> f64 {
+        self.cross.iter().sum::<f64>() / self.cross.len() as f64
+    }
+
+    /// Largest within-code KS distance of either ensemble (0 without pairs).
+    pub fn within_max(&self) -> f64 {
+        self.within_a
+            .iter()
+            .chain(&self.within_b)
+            .copied()
+            .fold(0.0, f64::max)
+    }
+
+    /// (mean of `a` − mean of `b`) / mean of `b`.
+    pub fn relative_mean_difference(&self) -> f64 {
+        (self.mean_a.0 - self.mean_b.0) / self.mean_b.0
+    }
+
+    /// The difference of the means in units of its standard error.
+    pub fn mean_difference_in_se(&self) -> f64 {
+        (self.mean_a.0 - self.mean_b.0) / self.mean_a.1.hypot(self.mean_b.1)
+    }
+
+    /// The verdict: one or two within-code pairs are no estimate of a scatter.
+    pub fn verdict(&self) -> Verdict {
+        if self.within_a.len() < 3 || self.within_b.len() < 3 {
+            Verdict::Inconclusive
+        } else if self.cross_mean() <= self.within_max()
+            && self.relative_mean_difference().abs() <= MEAN_TOLERANCE
+        {
+            Verdict::Agree
+        } else {
+            Verdict::Disagree
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -722,58 +722,49 @@ fn scene_section(o: &Opts) -> Result<String, String> {
                 std::slice::from_ref(if *friction { &ev } else { &ev_raw })
             )
         );
-        let (wt, wl, x) = (
-            scene::pairwise_ks(t, None),
-            scene::pairwise_ks(l, None),
-            scene::pairwise_ks(t, Some(l)),
-        );
-        let (mt, _) = scene::ensemble_mean(t).unwrap_or((f64::NAN, f64::NAN));
-        let (ml, _) = scene::ensemble_mean(l).unwrap_or((f64::NAN, f64::NAN));
-        let within_max = wt.iter().chain(&wl).copied().fold(0.0, f64::max);
-        let cross_mean = x.iter().sum::<f64>() / x.len().max(1) as f64;
+        let c = scene::Comparison::new(t, l);
+        let (wt, wl, x) = (&c.within_a, &c.within_b, &c.cross);
+        let (mt, ml) = (c.mean_a.0, c.mean_b.0);
+        let (within_max, cross_mean) = (c.within_max(), c.cross_mean());
         let _ = writeln!(
             md,
             "\n- KS distance within tamis: {}; within LIGGGHTS: {}; tamis against LIGGGHTS: {}.",
             if wt.is_empty() {
                 "–".into()
             } else {
-                range(&wt)
+                range(wt)
             },
             if wl.is_empty() {
                 "–".into()
             } else {
-                range(&wl)
+                range(wl)
             },
-            range(&x)
+            range(x)
         );
         let _ = writeln!(
             md,
             "- Mean arrival time, tamis − LIGGGHTS: {:+.2} % of LIGGGHTS's.",
-            100.0 * (mt - ml) / ml
+            100.0 * c.relative_mean_difference()
         );
-        let (_, se_t) = scene::ensemble_mean(t).unwrap_or((f64::NAN, f64::NAN));
-        let (_, se_l) = scene::ensemble_mean(l).unwrap_or((f64::NAN, f64::NAN));
         let _ = writeln!(
             md,
             "- Difference of the means in units of its standard error: {:.1}.",
-            (mt - ml) / (se_t * se_t + se_l * se_l).sqrt()
+            c.mean_difference_in_se()
         );
-        // One or two within-code pairs are no estimate of a scatter.
-        let verdict = if wt.len() < 3 || wl.len() < 3 {
-            format!(
+        let verdict = match c.verdict() {
+            scene::Verdict::Inconclusive => format!(
                 "inconclusive: {} and {} within-code pairs are too few to measure the scatter (three runs per code at least)",
                 wt.len(),
                 wl.len()
-            )
-        } else if cross_mean <= within_max && (mt - ml).abs() <= 0.02 * ml {
-            format!(
-                "agree: the mean cross-code KS distance {cross_mean:.3} lies within the within-code scatter (largest {within_max:.3}) and the means within 2 %"
-            )
-        } else {
-            format!(
+            ),
+            scene::Verdict::Agree => format!(
+                "agree: the mean cross-code KS distance {cross_mean:.3} lies within the within-code scatter (largest {within_max:.3}) and the means within {:.0} %",
+                100.0 * scene::MEAN_TOLERANCE
+            ),
+            scene::Verdict::Disagree => format!(
                 "disagree: mean cross-code KS distance {cross_mean:.3} against a largest within-code one of {within_max:.3}, means {:+.2} % apart",
-                100.0 * (mt - ml) / ml
-            )
+                100.0 * c.relative_mean_difference()
+            ),
         };
         let _ = writeln!(md, "- Verdict: {verdict}.\n");
         {
