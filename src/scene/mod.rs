@@ -133,15 +133,49 @@ pub struct ObserverSpec {
     pub exit_floor_z: Option<f64>,
 }
 
-/// Files written by the drivers.
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+/// What `tamis run` writes into its output folder (the `[outputs]` section). Each output can be
+/// switched off and has its own cadence; an interval of 0 switches a periodic output off. The
+/// folder always holds `scene.toml` (the resolved scene), `run.json` (the resolved geometry and
+/// provenance) and `summary.json`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct Outputs {
-    /// Write the summary JSON here.
-    pub summary_json: Option<String>,
-    /// Write the observations (bincode) here.
-    pub observations: Option<String>,
-    /// Write the final state as a LAMMPS data file here.
-    pub final_data: Option<String>,
+    /// `exits.csv`, `passages.csv`, `trapped.csv`: one row per exit (id, t, x, y), first
+    /// passage at H_init (id, t) and trapped particle (id, x, y, z, since).
+    pub records: bool,
+    /// `moments.csv`: the moment samples (t, particles inside, ⟨x⟩, ⟨y⟩, ⟨z⟩, ⟨Δz²⟩, ⟨ΔR²⟩),
+    /// every `observers.sample_interval`.
+    pub moments: bool,
+    /// `energy.csv` cadence, simulated s (0 = off; soft engine only): kinetic, potential,
+    /// elastic energy stored in the contacts, cumulative energy dissipated in normal and in
+    /// tangential contacts.
+    pub energy_interval: f64,
+    /// ParaView snapshot cadence, simulated s (0 = off): `snapshots/particles_NNNNNN.vtu`
+    /// with a `particles.pvd` time collection, and `bed.vtu` written once.
+    pub vtk_interval: f64,
+    /// Checkpoint cadence, simulated s (0 = off; soft engine only).
+    pub checkpoint_interval: f64,
+    /// Checkpoint cadence, wall-clock s (0 = off; soft engine only).
+    pub checkpoint_wall_interval: f64,
+    /// Checkpoints kept in `checkpoints/` (the newest ones; ≥ 1).
+    pub checkpoints_kept: usize,
+    /// `final.data`: the final state as a LAMMPS/LIGGGHTS data file.
+    pub final_data: bool,
+}
+
+impl Default for Outputs {
+    fn default() -> Self {
+        Self {
+            records: true,
+            moments: true,
+            energy_interval: 0.01,
+            vtk_interval: 0.0,
+            checkpoint_interval: 0.0,
+            checkpoint_wall_interval: 600.0,
+            checkpoints_kept: 2,
+            final_data: false,
+        }
+    }
 }
 
 /// Which engine runs a scene.
@@ -275,7 +309,8 @@ pub struct Scene {
     pub rest_radius_over_d: f64,
     /// Force-loop threads (results do not depend on it).
     pub threads: usize,
-    /// Output files.
+    /// What `tamis run` writes (every output's switch and cadence).
+    #[serde(default)]
     pub outputs: Outputs,
     /// Event-driven engine settings (used when `engine = "event"`).
     #[serde(default)]

@@ -1,0 +1,3 @@
+//! `tamis`: run percolation scenes from the command line.
+
+fn main() {}
