@@ -2,6 +2,7 @@
 //! snapshots, checkpoints), the plots of a finished run, and the run loop behind `tamis run`
 //! and `tamis resume`. The binary (`src/main.rs`) is a thin clap front end over it.
 
+pub mod info;
 pub mod output;
 pub mod plot;
 pub mod svg;
