@@ -101,13 +101,16 @@ impl Axes {
     }
 }
 
-const COLORS: [RGBColor; 6] = [
+/// The series colours, in order (cycled beyond the last): distinguishable on white and in
+/// grey-scale print, for every figure of the workspace.
+pub const COLORS: [RGBColor; 7] = [
     RGBColor(31, 119, 180),
     RGBColor(214, 39, 40),
     RGBColor(44, 160, 44),
     RGBColor(255, 127, 14),
     RGBColor(148, 103, 189),
     RGBColor(80, 80, 80),
+    RGBColor(227, 119, 194),
 ];
 
 /// Draws `series` into an SVG at `path` (900 × 600 px): axes padded 6 % around the finite

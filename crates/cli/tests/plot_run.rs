@@ -260,18 +260,7 @@ fn every_figure_is_written_with_its_title_and_the_known_parameters() {
         .iter()
         .map(|w| w.file_name().unwrap().to_string_lossy().into_owned())
         .collect();
-    assert_eq!(
-        names,
-        [
-            "exits.svg",
-            "elution.svg",
-            "mean_z.svg",
-            "variances.svg",
-            "receptacle.svg",
-            "energy.svg",
-            "energy_balance.svg"
-        ]
-    );
+    assert_eq!(names, tamis_cli::plot::FIGURES);
     let plots = dir.path().join("plots");
     let has = |file: &str, text: &str| {
         let texts = svg_texts(&plots.join(file));
