@@ -5,13 +5,16 @@
 //! (3.21), viscoelastic Hertz (3.22), Walton–Braun (3.34)) on a sphere–plane impact, measures
 //! the error in e_n and t_c against each law's closed form (worst over four contact-onset
 //! phases within a step), times ns per contact-step (median of repeated timed batches), and
-//! writes `docs/accuracy/contact.md` and `docs/accuracy/contact.svg`.
+//! writes `docs/accuracy/contact.md` and `docs/accuracy/contact.svg`. `--quick` (shorter
+//! timing batches) is a partial run: it writes the same two files under
+//! `target/xtask/partial/docs/accuracy/` ([`crate::out`]) and leaves the committed ones alone.
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
 use plotters::prelude::*;
+use tamis_cli::svg::COLORS;
 use tamis_contact::{
     Hertz, Lsd, LsdNoAttraction, NormalLaw, ViscoelasticHertz, WaltonBraun, derive,
 };
@@ -237,31 +240,38 @@ impl SchemeVisitor for Drift {
     }
 }
 
-fn docs_dir() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .parent()
-        .map_or_else(|| PathBuf::from("docs"), |p| p.join("docs"))
-        .join("accuracy")
+#[derive(clap::Parser, Debug)]
+#[command(
+    name = "cargo xtask accuracy",
+    about = "Error against cost of every contact law x integrator (docs/accuracy/contact.md)",
+    after_help = "A --quick run is partial: it writes contact.md and contact.svg to \
+                  target/xtask/partial/docs/accuracy/ and leaves the committed ones in \
+                  docs/accuracy/ as they are."
+)]
+struct Args {
+    /// Shorter timing batches (noisier timings). Partial run: writes to
+    /// target/xtask/partial/docs/accuracy/.
+    #[arg(long)]
+    quick: bool,
+}
+
+/// The folder of `contact.md` and `contact.svg`: `docs/accuracy`, or its partial mirror for
+/// `--quick`, whose noisier timings must not replace the committed ones.
+fn docs_dir(root: &Path, quick: bool) -> PathBuf {
+    crate::out::report_path(root, "docs/accuracy", quick)
 }
 
 /// Runs the command.
 pub fn run(args: &[String]) -> Result<(), String> {
-    let quick = args.iter().any(|a| a == "--quick");
-    if let Some(a) = args.iter().find(|a| *a != "--quick") {
-        return Err(format!(
-            "unknown argument {a:?}; usage: cargo xtask accuracy [--quick]"
-        ));
-    }
+    let Args { quick } = crate::out::parse_or_exit("cargo xtask accuracy", args);
     // Timings mean something only in an optimised build: `cargo xtask` runs the dev profile,
     // so re-run this command once under `--release` (same target dir).
     if cfg!(debug_assertions) && std::env::var_os("TAMIS_XTASK_RELEASE").is_none() {
-        let root = Path::new(env!("CARGO_MANIFEST_DIR"))
-            .parent()
-            .unwrap_or(Path::new("."));
+        let root = crate::out::workspace_root();
         eprintln!("xtask accuracy: re-running with --release for meaningful timings");
         let status =
             std::process::Command::new(std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into()))
-                .current_dir(root)
+                .current_dir(&root)
                 .args([
                     "run",
                     "--release",
@@ -309,7 +319,10 @@ pub fn run(args: &[String]) -> Result<(), String> {
         .iter()
         .map(|&sc| (sc.name(), with_scheme::<false, _>(sc, Drift)))
         .collect();
-    let dir = docs_dir();
+    let dir = docs_dir(&crate::out::workspace_root(), quick);
+    if quick {
+        crate::out::announce_partial("accuracy --quick", &dir);
+    }
     std::fs::create_dir_all(&dir).map_err(|e| format!("creating {}: {e}", dir.display()))?;
     let md = dir.join("contact.md");
     let svg = dir.join("contact.svg");
@@ -586,21 +599,11 @@ fn markdown(table: &[(CaseInfo, Vec<Row>)], drift: &[(&str, (f64, f64))], quick:
     let _ = writeln!(
         s,
         "\n## Regenerate\n\n```\ncargo xtask accuracy          # re-runs itself with --release (first build: minutes; the sweep: ~10 s)\n\
-         cargo xtask accuracy --quick  # shorter timing batches\n```\n"
+         cargo xtask accuracy --quick  # shorter timing batches, written under target/xtask/partial/\n```\n"
     );
     let _ = writeln!(s, "![error against cost](contact.svg)\n");
     s
 }
-
-const COLORS: [RGBColor; 7] = [
-    RGBColor(31, 119, 180),
-    RGBColor(255, 127, 14),
-    RGBColor(44, 160, 44),
-    RGBColor(214, 39, 40),
-    RGBColor(148, 103, 189),
-    RGBColor(140, 86, 75),
-    RGBColor(227, 119, 194),
-];
 
 fn plot(path: &Path, table: &[(CaseInfo, Vec<Row>)]) -> Result<(), String> {
     let err = |e: &dyn std::fmt::Display| format!("plot {}: {e}", path.display());
@@ -689,4 +692,22 @@ fn plot(path: &Path, table: &[(CaseInfo, Vec<Row>)]) -> Result<(), String> {
     }
     root.present().map_err(|e| err(&e))?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn quick_writes_beside_the_committed_report_never_over_it() {
+        let root = Path::new("ws");
+        assert_eq!(docs_dir(root, false), root.join("docs/accuracy"));
+        let partial = docs_dir(root, true);
+        assert_ne!(partial, docs_dir(root, false));
+        assert!(
+            !partial.starts_with(root.join("docs")),
+            "{}",
+            partial.display()
+        );
+    }
 }

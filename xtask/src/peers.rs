@@ -141,66 +141,77 @@ struct Opts {
     baseline: Option<PathBuf>,
 }
 
-fn list<T: std::str::FromStr>(flag: &str, v: &str) -> Result<Vec<T>, String> {
-    v.split(',')
-        .map(|s| {
-            s.trim()
-                .parse()
-                .map_err(|_| format!("{flag}: {s:?} is not a positive integer"))
-        })
-        .collect()
+/// The default sweep: the one the committed `docs/peers.md` reports.
+const DEFAULT_CFGS: [&str; 2] = ["blob", "perc"];
+const DEFAULT_NS: [usize; 2] = [5000, 20000];
+const DEFAULT_STEPS: u64 = 20000;
+const DEFAULT_REPS: usize = 1;
+const DEFAULT_THREADS: [usize; 2] = [1, 2];
+
+#[derive(clap::Parser, Debug)]
+#[command(
+    name = "cargo xtask peers",
+    about = "Timing and memory of tamis, LIGGGHTS and LAMMPS on the peers' scenes (docs/peers.md)",
+    after_help = "A sweep other than the default (--cfgs, --ns, --steps, --reps, --threads, \
+                  --codes, --no-peers) is partial: without --out it writes \
+                  target/xtask/partial/docs/peers.md and leaves the committed docs/peers.md \
+                  as it is. `cargo xtask peers --physics --help` for the physics comparison."
+)]
+struct Args {
+    /// Scene configurations.
+    #[arg(long, value_delimiter = ',', default_values_t = DEFAULT_CFGS.map(String::from))]
+    cfgs: Vec<String>,
+    /// Particle counts.
+    #[arg(long, value_delimiter = ',', default_values_t = DEFAULT_NS)]
+    ns: Vec<usize>,
+    /// Time steps per run.
+    #[arg(long, default_value_t = DEFAULT_STEPS)]
+    steps: u64,
+    /// Repetitions (each figure is the median).
+    #[arg(long, default_value_t = DEFAULT_REPS)]
+    reps: usize,
+    /// tamis force-loop thread counts.
+    #[arg(long, value_delimiter = ',', default_values_t = DEFAULT_THREADS)]
+    threads: Vec<usize>,
+    /// Peer codes: liggghts, lammps-bin, lammps-multi, or `none` (default: all three).
+    #[arg(long)]
+    codes: Option<String>,
+    /// Time tamis only (same as --codes none).
+    #[arg(long)]
+    no_peers: bool,
+    /// Report file (default: docs/peers.md, or its partial mirror for a reduced sweep).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Another build's xtask binary, timed in the same sweep.
+    #[arg(long)]
+    baseline: Option<PathBuf>,
 }
 
-fn parse(args: &[String]) -> Result<Opts, String> {
-    let mut o = Opts {
-        cfgs: vec!["blob".into(), "perc".into()],
-        ns: vec![5000, 20000],
-        steps: 20000,
-        reps: 1,
-        threads: vec![1, 2],
-        codes: Peer::ALL.to_vec(),
-        out: None,
-        baseline: None,
+/// The checked options of a clap parse.
+fn opts(a: Args) -> Result<Opts, String> {
+    let codes = match a.codes.as_deref() {
+        _ if a.no_peers => Vec::new(),
+        None => Peer::ALL.to_vec(),
+        Some(v) if v.is_empty() || v == "none" => Vec::new(),
+        Some(v) => v
+            .split(',')
+            .map(|s| {
+                Peer::from_key(s.trim()).ok_or_else(|| {
+                    format!("--codes: {s:?} is not one of liggghts, lammps-bin, lammps-multi")
+                })
+            })
+            .collect::<Result<_, _>>()?,
     };
-    let mut i = 0;
-    while i < args.len() {
-        let flag = args[i].as_str();
-        if flag == "--no-peers" {
-            o.codes.clear();
-            i += 1;
-            continue;
-        }
-        let v = args
-            .get(i + 1)
-            .ok_or_else(|| format!("{flag} needs a value"))?
-            .as_str();
-        match flag {
-            "--cfgs" => o.cfgs = v.split(',').map(str::to_string).collect(),
-            "--ns" => o.ns = list("--ns", v)?,
-            "--steps" => o.steps = v.parse().map_err(|_| format!("--steps: {v:?}"))?,
-            "--reps" => o.reps = v.parse().map_err(|_| format!("--reps: {v:?}"))?,
-            "--threads" => o.threads = list("--threads", v)?,
-            "--codes" => {
-                o.codes = if v.is_empty() || v == "none" {
-                    Vec::new()
-                } else {
-                    v.split(',')
-                        .map(|s| {
-                            Peer::from_key(s.trim()).ok_or_else(|| {
-                                format!(
-                                    "--codes: {s:?} is not one of liggghts, lammps-bin, lammps-multi"
-                                )
-                            })
-                        })
-                        .collect::<Result<_, _>>()?
-                }
-            }
-            "--out" => o.out = Some(PathBuf::from(v)),
-            "--baseline" => o.baseline = Some(PathBuf::from(v)),
-            other => return Err(format!("unknown flag {other:?}")),
-        }
-        i += 2;
-    }
+    let o = Opts {
+        cfgs: a.cfgs,
+        ns: a.ns,
+        steps: a.steps,
+        reps: a.reps,
+        threads: a.threads,
+        codes,
+        out: a.out,
+        baseline: a.baseline,
+    };
     if o.steps == 0 {
         return Err("--steps = 0: must be >= 1".into());
     }
@@ -217,6 +228,33 @@ fn parse(args: &[String]) -> Result<Opts, String> {
         ));
     }
     Ok(o)
+}
+
+/// Parses `args` (errors, and `--help`, as text: for tests).
+#[cfg(test)]
+fn parse(args: &[String]) -> Result<Opts, String> {
+    use clap::Parser as _;
+    let argv = std::iter::once("cargo xtask peers".to_string()).chain(args.iter().cloned());
+    opts(Args::try_parse_from(argv).map_err(|e| e.to_string())?)
+}
+
+impl Opts {
+    /// A sweep other than the default, whose report must not replace the committed one.
+    fn is_partial(&self) -> bool {
+        self.cfgs != DEFAULT_CFGS
+            || self.ns != DEFAULT_NS
+            || self.steps != DEFAULT_STEPS
+            || self.reps != DEFAULT_REPS
+            || self.threads != DEFAULT_THREADS
+            || self.codes != Peer::ALL
+    }
+
+    /// The report file: `--out`, else `docs/peers.md` or its partial mirror.
+    fn report(&self, root: &Path) -> PathBuf {
+        self.out
+            .clone()
+            .unwrap_or_else(|| crate::out::report_path(root, "docs/peers.md", self.is_partial()))
+    }
 }
 
 pub fn peers_dir() -> Result<PathBuf, String> {
@@ -371,23 +409,31 @@ pub struct ChildOut {
     pub summary: Summary,
 }
 
+#[derive(clap::Parser, Debug)]
+#[command(
+    name = "xtask peers-child",
+    about = "One timed tamis run on a peer data file (internal to `cargo xtask peers`)"
+)]
+struct ChildArgs {
+    /// LAMMPS data file of the scene.
+    #[arg(long)]
+    data: String,
+    /// Time steps.
+    #[arg(long)]
+    steps: u64,
+    /// Force-loop threads.
+    #[arg(long, default_value_t = 1)]
+    threads: usize,
+}
+
 /// `xtask peers-child --data FILE --steps S --threads T`: one tamis run on a peer data file,
 /// in its own process so that `/usr/bin/time -v` sees tamis' RSS alone. Prints a [`ChildOut`].
 pub fn child(args: &[String]) -> Result<(), String> {
-    let (mut data, mut steps, mut threads) = (None, None, 1usize);
-    for kv in args.chunks(2) {
-        let v = kv
-            .get(1)
-            .ok_or_else(|| format!("{} needs a value", kv[0]))?;
-        match kv[0].as_str() {
-            "--data" => data = Some(v.clone()),
-            "--steps" => steps = Some(v.parse().map_err(|_| format!("--steps: {v:?}"))?),
-            "--threads" => threads = v.parse().map_err(|_| format!("--threads: {v:?}"))?,
-            other => return Err(format!("unknown flag {other:?}")),
-        }
-    }
-    let data = data.ok_or("--data FILE is required")?;
-    let steps: u64 = steps.ok_or("--steps S is required")?;
+    let ChildArgs {
+        data,
+        steps,
+        threads,
+    } = crate::out::parse_or_exit("xtask peers-child", args);
     let mut scene = tamis::percolation::peer_scene(&data);
     scene.threads = threads;
     let t0 = Instant::now();
@@ -545,7 +591,7 @@ fn fmt_opt(x: Option<f64>, prec: usize) -> String {
 
 /// Runs the command.
 pub fn run(args: &[String]) -> Result<(), String> {
-    let o = parse(args)?;
+    let o = opts(crate::out::parse_or_exit("cargo xtask peers", args))?;
     let dir = peers_dir()?;
     let work = std::env::temp_dir().join("tamis_peers");
     std::fs::create_dir_all(&work).map_err(|e| format!("{}: {e}", work.display()))?;
@@ -830,9 +876,13 @@ the fixed cost of binary, bed and tables cancels):\n\n| cfg |",
         }
     }
 
-    let path = o
-        .out
-        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../docs/peers.md"));
+    let path = o.report(&crate::out::workspace_root());
+    if o.out.is_none() && o.is_partial() {
+        crate::out::announce_partial("peers on a reduced sweep", &path);
+    }
+    if let Some(dir) = path.parent() {
+        std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    }
     // The Physics section (`cargo xtask peers --physics`) is kept as it is.
     let physics = std::fs::read_to_string(&path)
         .ok()
@@ -950,5 +1000,31 @@ Loop time of 3.762e-06 on 1 procs for 0 steps with 2551 atoms
         assert!(parse(&a("--steps")).is_err());
         assert_eq!(median(vec![3.0, 1.0, 2.0, 10.0]), Some(2.5));
         assert_eq!(median(vec![3.0, 1.0, 2.0]), Some(2.0));
+    }
+
+    #[test]
+    fn a_reduced_sweep_writes_beside_the_committed_report_never_over_it() {
+        let a = |s: &str| s.split_whitespace().map(String::from).collect::<Vec<_>>();
+        let root = Path::new("ws");
+        let committed = root.join("docs/peers.md");
+        assert_eq!(parse(&[]).unwrap().report(root), committed);
+        assert_eq!(parse(&a("--baseline b")).unwrap().report(root), committed);
+        for reduced in [
+            "--ns 5000",
+            "--no-peers",
+            "--cfgs blob",
+            "--steps 100",
+            "--threads 1",
+        ] {
+            let p = parse(&a(reduced)).unwrap().report(root);
+            assert_ne!(p, committed, "{reduced}");
+            assert!(
+                !p.starts_with(root.join("docs")),
+                "{reduced}: {}",
+                p.display()
+            );
+        }
+        let chosen = parse(&a("--ns 5000 --out x.md")).unwrap().report(root);
+        assert_eq!(chosen, Path::new("x.md"));
     }
 }

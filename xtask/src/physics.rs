@@ -34,12 +34,13 @@ struct Opts {
     tamis_only: bool,
 }
 
-const HELP: &str = "cargo xtask peers --physics [--skip-liggghts] [--reuse-tamis] [--only two-body|trajectory|scene]
+const HELP: &str = "usage: cargo xtask peers --physics [--skip-liggghts] [--reuse-tamis] [--only two-body|trajectory|scene]
                             [--variants fric_0,fric_1,...] [--no-report]
 Runs tamis and LIGGGHTS on identical set-ups and writes the Physics section of docs/peers.md.
   --skip-liggghts  reuse the committed LIGGGHTS results in docs/peers/ (no LIGGGHTS needed)
   --reuse-tamis    reuse the committed tamis whole-scene arrivals in docs/peers/scene/
-  --only PART      two-body, trajectory or scene (default: all three)
+  --only PART      two-body, trajectory or scene (default: all three); a partial run, which
+                   writes target/xtask/partial/docs/peers.md and leaves docs/peers.md alone
   --variants LIST  whole-scene runs to (re)do; the others are read from docs/peers/scene/
   --no-report      run and store results only, leave docs/peers.md alone
   --tamis-only     run and store tamis's whole-scene results only (implies --no-report)";
@@ -104,12 +105,7 @@ fn parse(args: &[String]) -> Result<Opts, String> {
     Ok(o)
 }
 
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .parent()
-        .expect("xtask sits in the workspace")
-        .to_path_buf()
-}
+use crate::out::workspace_root as root;
 
 /// Runs LIGGGHTS on one case in `work`, returning its outcome.
 fn run_liggghts(case: &Case, work: &Path) -> Result<Outcome, String> {
@@ -277,10 +273,18 @@ fn two_body_section(skip: bool) -> Result<String, String> {
     Ok(md)
 }
 
-/// Replaces the Physics section of `docs/peers.md` (from its heading to the end) with `body`.
-fn write_section(body: &str) -> Result<PathBuf, String> {
-    let path = root().join("docs/peers.md");
-    let old = std::fs::read_to_string(&path).unwrap_or_default();
+/// The report file: `docs/peers.md`, or its partial mirror for `--only` (one part of the
+/// section must not replace all three).
+fn report_file(root: &Path, o: &Opts) -> PathBuf {
+    crate::out::report_path(root, "docs/peers.md", o.only.is_some())
+}
+
+/// Replaces the Physics section of `path` (from its heading to the end) with `body`.
+fn write_section(path: &Path, body: &str) -> Result<(), String> {
+    if let Some(dir) = path.parent() {
+        std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    }
+    let old = std::fs::read_to_string(path).unwrap_or_default();
     let head = match old.find(PHYSICS_HEADING) {
         Some(i) => &old[..i],
         None => &old[..],
@@ -289,8 +293,7 @@ fn write_section(body: &str) -> Result<PathBuf, String> {
         "{}{PHYSICS_HEADING}\n\n{body}",
         head.trim_end().to_string() + "\n\n"
     );
-    std::fs::write(&path, text).map_err(|e| format!("{}: {e}", path.display()))?;
-    Ok(path)
+    std::fs::write(path, text).map_err(|e| format!("{}: {e}", path.display()))
 }
 
 /// The heading the timing report keeps untouched below itself.
@@ -319,7 +322,11 @@ pub fn run(args: &[String]) -> Result<(), String> {
     }
     println!("{body}");
     if o.report {
-        let path = write_section(&body)?;
+        let path = report_file(&root(), &o);
+        if o.only.is_some() {
+            crate::out::announce_partial("peers --physics --only", &path);
+        }
+        write_section(&path, &body)?;
         println!("wrote {}", path.display());
     }
     Ok(())
@@ -926,4 +933,24 @@ fn trajectory_section(skip: bool) -> Result<String, String> {
     }
     md.push('\n');
     Ok(md)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn only_writes_beside_the_committed_report_never_over_it() {
+        let a = |s: &str| s.split_whitespace().map(String::from).collect::<Vec<_>>();
+        let root = Path::new("ws");
+        let committed = root.join("docs/peers.md");
+        assert_eq!(report_file(root, &parse(&[]).unwrap()), committed);
+        let partial = report_file(root, &parse(&a("--only two-body")).unwrap());
+        assert_ne!(partial, committed);
+        assert!(
+            !partial.starts_with(root.join("docs")),
+            "{}",
+            partial.display()
+        );
+    }
 }

@@ -4,7 +4,9 @@
 //! the measured trend) and one SVG per figure.
 //!
 //! `--quick` (the default) runs every figure at reduced sizes and seeds (CI-sized, minutes);
-//! `--full` uses thesis-sized parameters. Nothing is hard-coded: every verdict is computed from
+//! `--full` uses thesis-sized parameters. Both are complete reports. `--only` is a partial run:
+//! it writes its report and SVGs under `target/xtask/partial/docs/validation/` ([`crate::out`])
+//! and leaves the committed `docs/validation/README.md` alone. Nothing is hard-coded: every verdict is computed from
 //! the runs of this invocation, and a trend that disagrees with the thesis is reported as such.
 //!
 //! Layout: [`scene`] describes the shared percolation scene as a `tamis::scene::Scene` and
@@ -33,7 +35,10 @@ use report::Figure;
 #[derive(Parser, Debug)]
 #[command(
     name = "cargo xtask validate",
-    about = "Reproduce the thesis figures into docs/validation/"
+    about = "Reproduce the thesis figures into docs/validation/",
+    after_help = "A run with --only is partial: it writes its README.md and SVGs to \
+                  target/xtask/partial/docs/validation/ and leaves the committed report in \
+                  docs/validation/ as it is."
 )]
 struct Args {
     /// Reduced sizes and seeds (default).
@@ -42,7 +47,8 @@ struct Args {
     /// Thesis-sized parameters (long).
     #[arg(long)]
     full: bool,
-    /// Comma-separated figure ids (default: all; see --list).
+    /// Comma-separated figure ids (default: all; see --list). Partial run: writes to
+    /// target/xtask/partial/docs/validation/.
     #[arg(long, value_delimiter = ',')]
     only: Vec<String>,
     /// Base seed of every packing and blob.
@@ -54,6 +60,18 @@ struct Args {
     /// Print the figure ids and exit.
     #[arg(long)]
     list: bool,
+}
+
+impl Args {
+    /// A run of some figures only, whose report must not replace the complete one.
+    fn is_partial(&self) -> bool {
+        !self.only.is_empty()
+    }
+}
+
+/// The folder of the report and its SVGs: `docs/validation`, or its partial mirror.
+fn out_dir(root: &Path, a: &Args) -> PathBuf {
+    crate::out::report_path(root, "docs/validation", a.is_partial())
 }
 
 /// Run size.
@@ -165,8 +183,7 @@ const PENDING: &[(&str, &str)] = &[];
 
 /// Runs the command.
 pub fn run(args: &[String]) -> Result<(), String> {
-    let argv = std::iter::once("cargo xtask validate".to_string()).chain(args.iter().cloned());
-    let a = Args::try_parse_from(argv).map_err(|e| e.to_string())?;
+    let a: Args = crate::out::parse_or_exit("cargo xtask validate", args);
     if a.list {
         for f in FIGURES {
             println!("{}", f.id);
@@ -183,11 +200,11 @@ pub fn run(args: &[String]) -> Result<(), String> {
         return Err("--threads = 0: need at least one worker thread".into());
     }
     let size = if a.full { Size::Full } else { Size::Quick };
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .parent()
-        .unwrap_or(Path::new("."))
-        .to_path_buf();
-    let out = root.join("docs").join("validation");
+    let root = crate::out::workspace_root();
+    let out = out_dir(&root, &a);
+    if a.is_partial() {
+        crate::out::announce_partial("validate --only", &out);
+    }
     std::fs::create_dir_all(&out).map_err(|e| format!("create {}: {e}", out.display()))?;
     let mut ctx = Ctx {
         size,
@@ -230,4 +247,29 @@ pub fn run(args: &[String]) -> Result<(), String> {
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn args(a: &[&str]) -> Args {
+        Args::try_parse_from(std::iter::once("validate").chain(a.iter().copied()))
+            .expect("valid arguments")
+    }
+
+    #[test]
+    fn only_writes_beside_the_committed_report_never_over_it() {
+        let root = Path::new("ws");
+        let committed = root.join("docs/validation");
+        assert_eq!(out_dir(root, &args(&[])), committed);
+        assert_eq!(out_dir(root, &args(&["--full"])), committed);
+        let partial = out_dir(root, &args(&["--only", "fig3_2"]));
+        assert_ne!(partial, committed);
+        assert!(
+            !partial.starts_with(root.join("docs")),
+            "{}",
+            partial.display()
+        );
+    }
 }
