@@ -203,3 +203,84 @@ impl RunInfo {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn info() -> RunInfo {
+        RunInfo {
+            tamis_version: "0.1.0".into(),
+            git_commit: "abc".into(),
+            engine: EngineKind::Event,
+            released: 100,
+            bed_diameter_m: 0.008,
+            particle_diameter_m: 0.0015,
+            bed_top_m: 0.17,
+            h_init_m: Some(0.154),
+            exit_floor_z_m: 0.00075,
+            box_m: [0.1, 0.1, 0.2],
+            receptacle_centre_m: [0.05, 0.05],
+            receptacle_cell_m: 0.01,
+            receptacle_cells: 20,
+            dt_s: None,
+            t_c_s: None,
+        }
+    }
+
+    #[test]
+    fn round_trips_with_the_documented_field_names() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = info().write(dir.path()).unwrap();
+        let text = std::fs::read_to_string(&path).unwrap();
+        assert!(text.contains("\"engine\": \"event\"") && text.contains("\"dt_s\": null"));
+        assert_eq!(RunInfo::read(dir.path()).unwrap(), info());
+        assert!((info().transit_depth().unwrap() - 0.15325).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_field_out_of_its_domain_is_named() {
+        let dir = tempfile::tempdir().unwrap();
+        for (bad, field) in [
+            (
+                RunInfo {
+                    receptacle_cells: 0,
+                    ..info()
+                },
+                "receptacle_cells",
+            ),
+            (
+                RunInfo {
+                    h_init_m: Some(0.0),
+                    ..info()
+                },
+                "h_init_m",
+            ),
+            (
+                RunInfo {
+                    bed_diameter_m: -1.0,
+                    ..info()
+                },
+                "bed_diameter_m",
+            ),
+        ] {
+            bad.write(dir.path()).unwrap();
+            let e = RunInfo::read(dir.path()).unwrap_err();
+            assert!(
+                matches!(&e, InfoError::Invalid { field: f, .. } if *f == field),
+                "{e}"
+            );
+            assert!(e.to_string().contains("run.json"), "{e}");
+        }
+        std::fs::write(
+            dir.path().join(RUN_INFO_FILE),
+            "{\n  \"released\": \"many\"\n}",
+        )
+        .unwrap();
+        let e = RunInfo::read(dir.path()).unwrap_err();
+        assert!(
+            matches!(e, InfoError::Json { .. }) && e.to_string().contains("line 2"),
+            "{e}"
+        );
+    }
+}

@@ -330,3 +330,57 @@ pub fn heat_map(path: &Path, axes: &Axes, grid: &Grid<'_>) -> Result<(), SvgErro
     root.present().map_err(|e| err(&e))?;
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_histogram_outline_rises_from_and_returns_to_zero() {
+        let s = Series::steps("h", &[0.0, 1.0, 3.0], &[2.0, 0.5]);
+        let expect = [
+            (0.0, 0.0),
+            (0.0, 2.0),
+            (1.0, 2.0),
+            (1.0, 0.5),
+            (3.0, 0.5),
+            (3.0, 0.0),
+        ];
+        let got: Vec<(f64, f64)> = s.points.iter().map(|p| (p.0, p.1)).collect();
+        assert_eq!(got, expect);
+        assert!(!s.markers);
+        assert!(Series::steps("empty", &[], &[]).points.is_empty());
+    }
+
+    #[test]
+    fn nothing_to_draw_is_an_error_naming_the_file() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("x.svg");
+        let axes = Axes::new("t", "x", "y");
+        let e = xy(&path, &axes, &[Series::curve("nan", vec![(f64::NAN, 1.0)])]).unwrap_err();
+        assert!(matches!(e, SvgError::NoData { .. }) && e.to_string().contains("x.svg"));
+        let grid = Grid {
+            counts: &[],
+            origin: (0.0, 0.0),
+            cell: 1.0,
+        };
+        assert!(matches!(
+            heat_map(&path, &axes, &grid),
+            Err(SvgError::NoData { .. })
+        ));
+        let counts = vec![vec![0, 3], vec![1, 2]];
+        let grid = Grid {
+            counts: &counts,
+            origin: (0.0, 0.0),
+            cell: 1.0,
+        };
+        heat_map(&path, &axes, &grid).unwrap();
+        let svg = std::fs::read_to_string(&path).unwrap();
+        // The largest count gets the darkest shade, an empty cell stays white.
+        assert!(
+            svg.contains("#08306B") || svg.contains("#08306b"),
+            "no dark cell"
+        );
+        assert_eq!(shade(0, 3), RGBColor(255, 255, 255));
+    }
+}
