@@ -306,6 +306,11 @@ fn every_figure_is_written_with_its_title_and_the_known_parameters() {
     let elution = svg_texts(&plots.join("elution.svg"));
     let pe = printed(&elution, "ADE (1.28) fit:", "Pe = xV/D_∥ = ");
     assert!(close(pe, (H_INIT - FLOOR) * p.v / p.d, 1e-3), "Pe = {pe}");
+    // The synthetic budget conserves its total (kinetic + potential + elastic + dissipated),
+    // so the residual is rounding only; the terms themselves change by 10⁻² J.
+    let balance = svg_texts(&plots.join("energy_balance.svg"));
+    let worst = printed(&balance, "E_total − E_total(0)", "max |·| = ");
+    assert!(worst < 1e-12, "residual {worst} J");
 }
 
 #[test]

@@ -303,8 +303,10 @@ fn receptacle(data: &RunData, out: &Path, report: &mut PlotReport) -> Result<(),
     let (counts, outside) = data.observations.receptacle_grid(cx, cy, cell, n);
     let cell_mm = cell * 1e3;
     let half = -0.5 * n as f64 * cell_mm;
+    // Rounded to the µm so that 7 mm does not print as 7.000000000000001 mm.
+    let cell_txt = (cell_mm * 1e3).round() / 1e3;
     let title = format!(
-        "{RECEPTACLE_TITLE} ({n} × {n} cells of {cell_mm} mm), {outside} of {} exits outside the grid",
+        "{RECEPTACLE_TITLE} ({n} × {n} cells of {cell_txt} mm), {outside} of {} exits outside the grid",
         data.observations.exits.len()
     );
     let axes = Axes::new(title, "x − x_c (mm)", "y − y_c (mm)");
@@ -351,11 +353,12 @@ fn energy(data: &RunData, out: &Path, report: &mut PlotReport) -> Result<(), Plo
     save(out, "energy.svg", &axes, &terms, report)?;
     let residual: Vec<f64> = e.total.iter().map(|v| v - e0).collect();
     let worst = residual.iter().fold(0.0f64, |m, r| m.max(r.abs()));
-    let label = format!(
-        "E_total − E_total(0): max |·| = {} J ({} of |E_total(0)|)",
-        sci(worst),
-        sci(worst / e0.abs())
-    );
+    let relative = if e0 == 0.0 {
+        String::new()
+    } else {
+        format!(" ({} of |E_total(0)|)", sci(worst / e0.abs()))
+    };
+    let label = format!("E_total − E_total(0): max |·| = {} J{relative}", sci(worst));
     let axes = Axes::new(BALANCE_TITLE, "t since release (s)", "residual (J)");
     save(
         out,
