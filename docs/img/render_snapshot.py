@@ -3,9 +3,12 @@
 The particles are drawn as spheres of their diameter coloured by their speed |velocity|, the
 bed as translucent grey spheres, offscreen. From the repository root:
 
-    cargo run --release -p tamis-cli --example snapshot_demo -- target/snapshot-demo
+    cargo run -p tamis-cli --example snapshot_demo -- target/snapshot-demo
     pip install vtk
-    python3 docs/img/render_snapshot.py target/snapshot-demo docs/img/snapshot.png
+    python3 docs/img/render_snapshot.py target/snapshot-demo docs/img/snapshot.png --box 0 0.08
+
+Positions in the snapshots are unwrapped (a particle that crossed the lateral periodic boundary
+is outside the box); `--box LO HI` folds x and y into [LO, HI) for the picture.
 
 (Where offscreen rendering needs an X server: `xvfb-run -a python3 docs/img/...`.)
 """
@@ -47,6 +50,8 @@ def main():
     ap.add_argument("run", nargs="?", default=os.path.join("target", "snapshot-demo"))
     ap.add_argument("png", nargs="?", default=os.path.join("docs", "img", "snapshot.png"))
     ap.add_argument("--index", type=int, default=-1, help="snapshot to render (default: last)")
+    ap.add_argument("--box", type=float, nargs=2, metavar=("LO", "HI"),
+                    help="fold x and y into the lateral periodic box [LO, HI), m")
     args = ap.parse_args()
 
     # The collection lists the snapshots with their times (paths relative to the run folder).
@@ -58,6 +63,12 @@ def main():
     bed = read(os.path.join(args.run, "bed.vtu"))
     print(f"{chosen.get('file')}: t = {time} s, {particles.GetNumberOfPoints()} particles, "
           f"{bed.GetNumberOfPoints()} bed spheres")
+
+    if args.box:
+        lo, hi = args.box
+        pts = vtk_to_numpy(particles.GetPoints().GetData())
+        pts[:, :2] = lo + (pts[:, :2] - lo) % (hi - lo)
+        particles.GetPoints().Modified()
 
     vel = vtk_to_numpy(particles.GetPointData().GetArray("velocity"))
     speed = (vel ** 2).sum(axis=1) ** 0.5
@@ -118,14 +129,16 @@ def main():
     win.AddRenderer(ren)
     win.SetSize(1000, 800)
 
-    ren.ResetCamera()
+    # An oblique view from the side and a little above, z up (the camera's default looks down
+    # z, along the view-up we want, so it is placed explicitly).
+    x0, x1, y0, y1, z0, z1 = bed.GetBounds()
+    centre = ((x0 + x1) / 2, (y0 + y1) / 2, (z0 + z1) / 2)
     cam = ren.GetActiveCamera()
+    cam.SetFocalPoint(*centre)
+    cam.SetPosition(centre[0] + 1.0, centre[1] - 1.6, centre[2] + 0.9)
     cam.SetViewUp(0, 0, 1)
-    cam.Azimuth(30)
-    cam.Elevation(-65)
-    cam.OrthogonalizeViewUp()
     ren.ResetCamera()
-    cam.Zoom(1.25)
+    cam.Zoom(1.05)
     win.Render()
 
     shot = vtk.vtkWindowToImageFilter()

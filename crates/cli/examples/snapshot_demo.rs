@@ -3,7 +3,7 @@
 //! picture of `docs/outputs.md` is rendered from it by `docs/img/render_snapshot.py`.
 //!
 //! ```text
-//! cargo run --release -p tamis-cli --example snapshot_demo -- target/snapshot-demo
+//! cargo run -p tamis-cli --example snapshot_demo -- target/snapshot-demo
 //! ```
 
 use std::path::PathBuf;
@@ -74,13 +74,18 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     set.sync_moments(&out.observations.samples)?;
     set.finish()?;
+    let (lo, hi) = (built.system.domain.lo(), built.system.domain.hi());
     println!(
-        "{}: {} snapshots to t = {} s ({} exited, {} inside)",
+        "{}: {} snapshots to t = {} s ({} exited, {} inside); lateral box x [{}, {}] y [{}, {}] m",
         dir.display(),
         tamis_cli::output::read_pvd(&dir.join("particles.pvd"))?.len(),
         summary.simulated_s,
         summary.exited,
-        summary.inside
+        summary.inside,
+        lo.x,
+        hi.x,
+        lo.y,
+        hi.y
     );
     Ok(())
 }

@@ -539,8 +539,18 @@ fn the_estimate_bounds_what_a_snapshot_writes() {
     let n = 1000;
     let mut set = OutputSet::open_new(dir.path(), &outputs(), &plan(n), false).unwrap();
     let t = toy(n, 3);
+    let start = std::time::Instant::now();
     let p = set.write_snapshot(&t.snapshot(0.0)).unwrap().unwrap();
+    for k in 1..10 {
+        set.write_snapshot(&t.snapshot(0.1 * k as f64)).unwrap();
+    }
+    let each = start.elapsed().as_secs_f64() / 10.0;
     let len = fs::metadata(&p).unwrap().len();
+    eprintln!(
+        "snapshot of {n} particles: {len} bytes ({:.1} per particle), {:.2} ms to write",
+        len as f64 / n as f64,
+        each * 1e3
+    );
     let bound =
         tamis_cli::output::VTU_OVERHEAD + n as u64 * tamis_cli::output::VTU_BYTES_PER_PARTICLE;
     assert!(len <= bound, "{len} > {bound}");
