@@ -175,12 +175,38 @@ fn a_run_resumed_from_its_checkpoint_file_writes_what_the_uninterrupted_run_wrot
     }
 }
 
+#[test]
+fn checkpoints_on_the_wall_clock_alone_read_back_and_resume() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let wall = Outputs {
+        checkpoint_interval: 0.0,
+        checkpoint_wall_interval: 600.0,
+        ..outputs(2)
+    };
+    let mut set = OutputSet::open_new(d, &wall, &plan(), false).unwrap();
+    assert!(set.checkpoints_on());
+    assert_eq!(set.checkpoint_due(), f64::INFINITY);
+    for k in 0..10 {
+        set.exit(&exit(k));
+    }
+    // The run loop's wall clock says it is time.
+    set.write_checkpoint(0.09, &engine_bytes(9))
+        .unwrap()
+        .unwrap();
+    drop(set);
+    let c = find_latest(d).unwrap().checkpoint.unwrap();
+    assert_eq!((c.index, c.time), (0, 0.09));
+    let set = OutputSet::reopen(d, &wall, &c.outputs).unwrap();
+    assert_eq!(set.checkpoint_due(), f64::INFINITY);
+}
+
 fn valid_file() -> Vec<u8> {
     let dir = tempfile::tempdir().unwrap();
     let mut set = OutputSet::open_new(dir.path(), &outputs(1), &plan(), false).unwrap();
     run(&mut set, 0..12);
     let c = find_latest(dir.path()).unwrap().checkpoint.unwrap();
-    encode(c.time, &c.outputs, &c.engine)
+    encode(c.time, &c.outputs, &c.engine, &c.path).unwrap()
 }
 
 proptest! {

@@ -474,6 +474,14 @@ fn a_folder_holding_a_run_is_refused_unless_overwrite() {
         "id,t_s,x_m,y_m\n"
     );
     assert!(read_pvd(&d.join("particles.pvd")).unwrap().is_empty());
+    // Overwritten by a run without energy: the earlier energy.csv does not stay behind.
+    assert!(d.join("energy.csv").exists());
+    let no_energy = Outputs {
+        energy_interval: 0.0,
+        ..outputs()
+    };
+    drop(OutputSet::open_new(&d, &no_energy, &plan(12), true).unwrap());
+    assert!(!d.join("energy.csv").exists());
 }
 
 #[test]
@@ -586,4 +594,50 @@ fn moments_csv_rows_are_the_engines_samples_bit_for_bit() {
         })
         .collect();
     assert_eq!(first_difference(&rows, &want), None);
+}
+
+#[test]
+fn damaged_vtu_and_pvd_files_are_errors_naming_them_not_panics() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let mut set = OutputSet::open_new(d, &outputs(), &plan(12), false).unwrap();
+    let p = set
+        .write_snapshot(&toy(12, 0).snapshot(0.0))
+        .unwrap()
+        .unwrap();
+    drop(set);
+    let good = fs::read(&p).unwrap();
+    let bad = d.join("bad.vtu");
+    // Cut anywhere, or a byte changed in the base64 data (every 97th position).
+    let cuts = (0..good.len()).step_by(53).map(|n| good[..n].to_vec());
+    let flips = (0..good.len()).step_by(97).map(|i| {
+        let mut b = good.clone();
+        b[i] = if b[i] == b'A' { b'/' } else { b'A' };
+        b
+    });
+    let mut errors = 0;
+    for bytes in cuts.chain(flips) {
+        fs::write(&bad, &bytes).unwrap();
+        if let Err(e) = read_vtu(&bad) {
+            assert!(e.to_string().contains("bad.vtu"), "{e}");
+            errors += 1;
+        }
+    }
+    assert!(errors > 0);
+    fs::write(
+        d.join("bad.pvd"),
+        "<VTKFile><Collection><DataSet timestep=\"x\" file=\"a\"/>",
+    )
+    .unwrap();
+    let e = read_pvd(&d.join("bad.pvd")).unwrap_err().to_string();
+    assert!(e.contains("bad.pvd") && e.contains("not a number"), "{e}");
+    fs::write(
+        d.join("bad.pvd"),
+        "<VTKFile><Collection><DataSet file=\"a\"/>",
+    )
+    .unwrap();
+    let e = read_pvd(&d.join("bad.pvd")).unwrap_err().to_string();
+    assert!(e.contains("no timestep"), "{e}");
+    fs::write(d.join("bad.pvd"), "<VTKFile></VTK>").unwrap();
+    assert!(read_pvd(&d.join("bad.pvd")).is_err());
 }

@@ -31,8 +31,9 @@ const MAGIC: &[u8; 8] = b"TAMISCK1";
 pub struct CheckpointState {
     /// Number of the next checkpoint file.
     pub next_index: u64,
-    /// The simulated-time cadence (never due when only the wall-clock cadence is on).
-    pub clock: SampleClock,
+    /// The simulated-time cadence; `None` when only the wall-clock cadence is on (a clock that
+    /// is never due holds an infinite time, which JSON cannot hold).
+    pub clock: Option<SampleClock>,
 }
 
 /// A checkpoint read back.
@@ -67,12 +68,29 @@ pub fn fnv1a64(bytes: &[u8]) -> u64 {
 }
 
 /// Encodes a checkpoint file: header, JSON state, engine bytes.
-pub fn encode(time: f64, outputs: &OutputState, engine: &[u8]) -> Vec<u8> {
+///
+/// # Errors
+/// [`OutputError::Malformed`] naming `path` (the file it is for) when the state does not
+/// survive JSON (a non-finite time or length would be written as `null` and never read back).
+pub fn encode(
+    time: f64,
+    outputs: &OutputState,
+    engine: &[u8],
+    path: &Path,
+) -> Result<Vec<u8>, OutputError> {
+    let unreadable = |e: String| {
+        OutputError::malformed(path, format!("the outputs' state cannot be saved: {e}"))
+    };
     let meta = serde_json::to_vec(&Meta {
         time,
         outputs: outputs.clone(),
     })
-    .unwrap_or_default();
+    .map_err(|e| unreadable(e.to_string()))?;
+    // Checked here, where the run can still stop with a message, not at the resume.
+    let back: Meta = serde_json::from_slice(&meta).map_err(|e| unreadable(e.to_string()))?;
+    if back.time.to_bits() != time.to_bits() || &back.outputs != outputs {
+        return Err(unreadable("it does not read back equal".into()));
+    }
     let mut out = Vec::with_capacity(HEADER_LEN + meta.len() + engine.len());
     out.extend_from_slice(MAGIC);
     out.extend_from_slice(&(meta.len() as u64).to_le_bytes());
@@ -82,7 +100,7 @@ pub fn encode(time: f64, outputs: &OutputState, engine: &[u8]) -> Vec<u8> {
     out.extend_from_slice(engine);
     let h = fnv1a64(&out[HEADER_LEN..]);
     out[24..32].copy_from_slice(&h.to_le_bytes());
-    out
+    Ok(out)
 }
 
 /// Decodes a checkpoint file's bytes; `path` names it in errors.
@@ -162,8 +180,11 @@ fn checkpoint_index(name: &str) -> Option<u64> {
     digits.parse().ok()
 }
 
+/// Checkpoint files with their numbers.
+type Numbered = Vec<(u64, PathBuf)>;
+
 /// The checkpoint files of `folder` (by number, ascending) and the `.tmp` files left there.
-fn list(folder: &Path) -> Result<(Vec<(u64, PathBuf)>, Vec<PathBuf>), OutputError> {
+fn list(folder: &Path) -> Result<(Numbered, Vec<PathBuf>), OutputError> {
     let mut done = Vec::new();
     let mut tmp = Vec::new();
     let entries = match fs::read_dir(folder) {
@@ -266,7 +287,8 @@ impl Checkpointer {
                 next_index: 0,
                 // A checkpoint of the initial state is of no use: the first one is due one
                 // interval in.
-                clock: SampleClock::new(t0 + interval, interval),
+                clock: (interval.is_finite() && interval > 0.0)
+                    .then(|| SampleClock::new(t0 + interval, interval)),
             },
             pending: None,
         })
@@ -299,7 +321,7 @@ impl Checkpointer {
 
     /// Time of the next checkpoint on the simulated-time cadence, s.
     pub fn next_due(&self) -> f64 {
-        self.state.clock.next()
+        self.state.clock.map_or(f64::INFINITY, |c| c.next())
     }
 
     /// The rotation's state.
@@ -310,7 +332,9 @@ impl Checkpointer {
     /// Starts a checkpoint at `time`: moves the cadence past it and takes the next number, so
     /// that the state saved inside the checkpoint already points past it.
     pub fn advance(&mut self, time: f64) {
-        self.state.clock.advance(time);
+        if let Some(c) = &mut self.state.clock {
+            c.advance(time);
+        }
         self.pending = Some(self.state.next_index);
         self.state.next_index += 1;
     }
@@ -334,7 +358,7 @@ impl Checkpointer {
             }
         };
         let path = self.folder.join(checkpoint_name(index));
-        write_atomic(&path, &encode(time, outputs, engine), true)?;
+        write_atomic(&path, &encode(time, outputs, engine, &path)?, true)?;
         let (done, _) = list(&self.folder)?;
         let older = done.len().saturating_sub(self.kept);
         for (_, p) in done.into_iter().take(older) {
@@ -360,8 +384,16 @@ mod tests {
 
     #[test]
     fn every_single_bit_flip_and_every_truncation_is_detected() {
-        let bytes = encode(1.5, &state(), b"engine state bytes");
         let p = Path::new("checkpoints/checkpoint_000001.ckpt");
+        let bytes = encode(1.5, &state(), b"engine state bytes", p).unwrap();
+        // A time JSON cannot hold is refused at the write, not found unreadable at the resume.
+        let e = encode(f64::INFINITY, &state(), b"", p)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("checkpoint_000001.ckpt") && e.contains("cannot be saved"),
+            "{e}"
+        );
         let (t, s, e) = decode(&bytes, p).unwrap();
         assert_eq!(
             (t, s, e.as_slice()),

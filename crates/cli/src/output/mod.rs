@@ -325,6 +325,7 @@ impl OutputState {
 }
 
 /// Names of the files that mark a folder as holding a run.
+/// (`scene.toml`, `run.json`, `summary.json` and `final.data` are the run loop's.)
 const RUN_MARKERS: [&str; 2] = ["run.json", "summary.json"];
 
 /// Checks the folder for a new run and creates it: refuses a folder holding a run (its
@@ -356,6 +357,25 @@ pub fn prepare_folder(dir: &Path, overwrite: bool) -> Result<(), OutputError> {
         .map_err(|e| OutputError::io(&probe, "write in the output folder", e))?;
     fs::remove_file(&probe).map_err(|e| OutputError::io(&probe, "remove", e))?;
     if overwrite {
+        // Every file this module owns, so that none from the earlier run (an energy.csv when
+        // the new run has energy off, say) passes for the new run's.
+        for name in [
+            records::EXITS,
+            records::PASSAGES,
+            records::TRAPPED,
+            moments::MOMENTS,
+            energy::ENERGY,
+            vtk::PVD,
+            vtk::BED,
+        ] {
+            let p = dir.join(name);
+            match fs::remove_file(&p) {
+                Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+                    return Err(OutputError::io(&p, "remove", e));
+                }
+                _ => {}
+            }
+        }
         vtk::remove_snapshots_from(dir, 0)?;
         checkpoint::remove_all(&dir.join(checkpoint::FOLDER))?;
     }
@@ -457,7 +477,7 @@ impl OutputSet {
                 if want { "off" } else { "on" }
             ),
         };
-        fn pair<'a, T>(want: bool, have: &'a Option<T>) -> Option<Option<&'a T>> {
+        fn pair<T>(want: bool, have: &Option<T>) -> Option<Option<&T>> {
             match (want, have) {
                 (true, Some(s)) => Some(Some(s)),
                 (false, None) => Some(None),
@@ -493,6 +513,12 @@ impl OutputSet {
     /// The run folder.
     pub fn dir(&self) -> &Path {
         &self.dir
+    }
+
+    /// The first error a record hook met, if any (the hooks cannot return it; check it now
+    /// and then so that a full disk stops the run early; [`OutputSet::flush`] returns it too).
+    pub fn error(&self) -> Option<&OutputError> {
+        self.records.as_ref().and_then(RecordWriter::error)
     }
 
     /// The record writer (`None`: records are off).
@@ -660,7 +686,7 @@ mod tests {
             1e300,
             f64::MAX,
             123456.789,
-            9.999999999999999e15,
+            1e16 - 2.0, // the largest f64 below 1e16, printed in plain decimals
             1e16,
         ] {
             let s = Num(x).to_string();

@@ -380,14 +380,19 @@ pub struct ParticlesBack {
 /// Reads a `.vtu` this module wrote (with `vtkio`).
 ///
 /// # Errors
-/// [`OutputError::Vtk`] naming the file when `vtkio` cannot read it or it is not an
-/// unstructured grid with the expected arrays.
+/// [`OutputError::Vtk`] naming the file when `vtkio` cannot read it (a damaged file included:
+/// a panic inside `vtkio` is caught and reported) or it is not an unstructured grid with the
+/// expected arrays.
 pub fn read_vtu(path: &Path) -> Result<ParticlesBack, OutputError> {
     let bad = |detail: String| OutputError::Vtk {
         path: path.to_path_buf(),
         detail,
     };
-    let vtk = Vtk::import(path).map_err(|e| bad(e.to_string()))?;
+    // vtkio indexes into what it decodes without always checking lengths: a damaged file
+    // can make it panic, which is caught here and reported as the file's error.
+    let vtk = std::panic::catch_unwind(|| Vtk::import(path))
+        .map_err(|_| bad("malformed file (the VTK reader gave up on it)".into()))?
+        .map_err(|e| bad(e.to_string()))?;
     let DataSet::UnstructuredGrid { pieces, .. } = vtk.data else {
         return Err(bad("not an UnstructuredGrid".into()));
     };
