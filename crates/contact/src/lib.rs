@@ -201,6 +201,14 @@ pub trait TangentialLaw: Copy + core::fmt::Debug + Send + Sync + 'static {
         history: &mut Self::History,
     ) -> DVec3;
 
+    /// Elastic energy stored in the contact's tangential spring (J), for energy budgets: for
+    /// [`CundallStrack`] ½ k_t |φ|² with φ the spring of (3.39). The default, for laws that
+    /// store no spring, is 0; a budget then counts all the work of F_t as dissipated.
+    fn elastic_energy(&self, history: &Self::History) -> f64 {
+        let _ = history;
+        0.0
+    }
+
     /// The same law with springs that follow the tangent plane by `rotation`; laws without a
     /// spring history ignore it.
     fn with_spring_rotation(self, rotation: SpringRotation) -> Self {

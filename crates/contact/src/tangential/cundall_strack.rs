@@ -95,6 +95,12 @@ impl TangentialLaw for CundallStrack {
         }
     }
 
+    /// ½ k_t |φ|², J (the viscous part ν_t V^t stores nothing).
+    #[inline]
+    fn elastic_energy(&self, spring: &DVec3) -> f64 {
+        0.5 * self.k_t * spring.length_squared()
+    }
+
     fn with_spring_rotation(mut self, rotation: SpringRotation) -> Self {
         self.rotation = rotation;
         self
