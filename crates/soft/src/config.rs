@@ -5,6 +5,9 @@ use tamis_core::{DVec3, ObserverConfig, StopRule};
 
 use crate::SoftError;
 
+/// The most worker threads a run may ask for ([`SoftConfig::validate`]).
+pub const MAX_THREADS: usize = 1024;
+
 /// Settings of one run.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct SoftConfig {
@@ -31,12 +34,19 @@ pub struct SoftConfig {
     /// Gravitational acceleration, m/s² (the thesis's runs: 9.81 m/s² along −z,
     /// [`tamis_core::GRAVITY`]).
     pub gravity: DVec3,
+    /// Accumulate the energy the contacts dissipate ([`crate::Energy::dissipated_normal`],
+    /// [`crate::Energy::dissipated_tangential`]) so that the energy balance can be closed.
+    /// Off by default: the force loop then runs exactly as without the bookkeeping (it is a
+    /// compile-time variant of the loop, chosen once per step). It never changes the
+    /// trajectory.
+    #[serde(default)]
+    pub track_dissipation: bool,
 }
 
 impl SoftConfig {
     /// Settings with time step `dt` (s) and skin `skin` (m), default observers and stop rule,
     /// one thread, rest checks every 1 ms, confinement radius 8 mm (D/2 of the thesis's bed),
-    /// standard gravity along −z.
+    /// standard gravity along −z, no dissipation bookkeeping.
     pub fn new(dt: f64, skin: f64) -> Self {
         Self {
             dt,
@@ -47,13 +57,15 @@ impl SoftConfig {
             rest_check_interval: 1e-3,
             rest_radius: 8e-3,
             gravity: tamis_core::GRAVITY,
+            track_dissipation: false,
         }
     }
 
     /// Checks the values.
     ///
     /// # Errors
-    /// [`SoftError::Config`] naming a non-positive or non-finite value.
+    /// [`SoftError::Config`] naming a non-positive or non-finite value, or more than
+    /// [`MAX_THREADS`] threads.
     pub fn validate(&self) -> Result<(), SoftError> {
         for (what, v) in [
             ("dt (s)", self.dt),
@@ -81,6 +93,14 @@ impl SoftConfig {
                 what: "threads",
                 value: 0.0,
                 bound: "must be >= 1",
+            });
+        }
+        // A bound, so that a corrupted checkpoint cannot ask for millions of threads.
+        if self.threads > MAX_THREADS {
+            return Err(SoftError::Config {
+                what: "threads",
+                value: self.threads as f64,
+                bound: "must be <= 1024",
             });
         }
         if self.observers.sample_interval.is_nan() || self.observers.sample_interval <= 0.0 {

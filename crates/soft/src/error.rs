@@ -82,7 +82,7 @@ pub enum SoftError {
     /// A checkpoint was written by a different engine type.
     #[error("checkpoint was written by {written}, not {expected}")]
     CheckpointMismatch {
-        /// The engine that wrote it (integrator, rotation, particle contacts, version).
+        /// The engine that wrote it (laws, integrator, rotation, particle contacts, version).
         written: String,
         /// The engine restoring it.
         expected: String,

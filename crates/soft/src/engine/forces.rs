@@ -3,11 +3,14 @@
 //! order — bit-identical whatever the thread count.
 
 use rayon::prelude::*;
-use tamis_contact::{ContactHistory, Effective, Frame, Motion, NormalLaw, PairLaw, TangentialLaw};
+use tamis_contact::{
+    ContactForce, ContactHistory, Effective, Frame, Motion, NormalLaw, PairLaw, TangentialLaw,
+};
 use tamis_core::DVec3;
 use tamis_integrate::Integrator;
 
 use super::lists::{BedEntry, PpEntry};
+use super::state::Ledger;
 use super::{ClassLaws, Engine};
 use crate::SoftError;
 
@@ -39,11 +42,13 @@ struct Job<'a, H> {
     pp: &'a mut [PpEntry<H>],
 }
 
-/// What a force task returns: its counters and the reactions (partner index, Δacceleration,
-/// Δangular acceleration) to apply to particles of later chunks' lists.
+/// What a force task returns: its counters, the reactions (partner index, Δacceleration,
+/// Δangular acceleration) to apply to particles of later chunks' lists, and the energy its
+/// contacts dissipated this step (J; zero unless the dissipation variant ran).
 struct ChunkOut {
     stats: ChunkStats,
     reactions: Vec<(u32, DVec3, DVec3)>,
+    dissipated: Ledger,
 }
 
 #[derive(Clone, Copy, Default)]
@@ -137,18 +142,13 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
             });
             a = b;
         }
-        let par = |jobs: Vec<Job<'_, _>>| -> Vec<ChunkOut> {
-            jobs.into_par_iter()
-                .map(|j| kernel::<N, T, I, PP>(&ctx, j))
-                .collect()
-        };
-        let results: Vec<ChunkOut> = match &self.pool {
-            _ if self.in_pool && jobs.len() > 1 => par(jobs),
-            Some(pool) if jobs.len() > 1 => pool.install(|| par(jobs)),
-            _ => jobs
-                .into_iter()
-                .map(|j| kernel::<N, T, I, PP>(&ctx, j))
-                .collect(),
+        // The bookkeeping is a compile-time variant of the loop, chosen here once per step, so
+        // a run without it runs the very loop it ran before the option existed. Not at set-up
+        // (dt = 0): nothing moves, and the histories are reset afterwards.
+        let results = if self.cfg.track_dissipation && dt > 0.0 {
+            run_jobs::<N, T, I, PP, true>(&ctx, jobs, self.pool.as_ref(), self.in_pool)
+        } else {
+            run_jobs::<N, T, I, PP, false>(&ctx, jobs, self.pool.as_ref(), self.in_pool)
         };
         // Reactions on the partners of particle pairs, in chunk then list order: the same
         // order whatever the number of threads.
@@ -162,9 +162,75 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
             self.stats.pg_contacts += r.stats.pg;
             self.stats.pp_contacts += r.stats.pp;
             self.stats.max_overlap_ratio = self.stats.max_overlap_ratio.max(r.stats.max_ov);
+            // Summed in chunk order (chunks have a fixed size): the same sums whatever the
+            // number of threads.
+            self.ledger.normal += r.dissipated.normal;
+            self.ledger.tangential += r.dissipated.tangential;
         }
         self.stats.candidates += (nb_total + np_total) as u64;
     }
+}
+
+/// Runs the force tasks, on rayon workers when there are several chunks and threads.
+fn run_jobs<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool, const DISS: bool>(
+    ctx: &Ctx<'_, N, T>,
+    jobs: Vec<Job<'_, ContactHistory<N, T>>>,
+    pool: Option<&rayon::ThreadPool>,
+    in_pool: bool,
+) -> Vec<ChunkOut> {
+    let par = |jobs: Vec<Job<'_, _>>| -> Vec<ChunkOut> {
+        jobs.into_par_iter()
+            .map(|j| kernel::<N, T, I, PP, DISS>(ctx, j))
+            .collect()
+    };
+    match pool {
+        _ if in_pool && jobs.len() > 1 => par(jobs),
+        Some(pool) if jobs.len() > 1 => pool.install(|| par(jobs)),
+        _ => jobs
+            .into_iter()
+            .map(|j| kernel::<N, T, I, PP, DISS>(ctx, j))
+            .collect(),
+    }
+}
+
+/// Energy one touching contact removes in one step, J, split by slot: what the integrator
+/// is handed minus what the elastic parts store (thesis §3.5.2).
+///
+/// - Normal: (F_n − F_el(δ)) δ̇ dt, with F_el(δ) the law's force at zero overlap rate and the
+///   pre-step history (k_n δ for the LSD, (3.27)/(3.33)): the dashpot's ν_n δ̇² dt, and while
+///   the max(0, ·) clamp of (3.33) is active, −k_n δ δ̇ dt ≥ 0 (the spring energy the clamp
+///   withholds).
+/// - Tangential: −P_t dt − ΔE_t, with P_t the power of F_t and of the torques on the pair at
+///   the velocities the law sees, and ΔE_t the change of the spring energy
+///   ([`TangentialLaw::elastic_energy`]): Coulomb sliding, the viscous part, and the ½ k_t
+///   |V^t dt|² of the implicit spring update.
+///
+/// δ̇ and the velocities are those of the force point (the integrator's estimate at the time
+/// of the positions), so this is a one-point quadrature of the dissipated power.
+#[inline]
+#[allow(clippy::too_many_arguments)]
+fn dissipation<N: NormalLaw, T: TangentialLaw>(
+    law: &PairLaw<N, T>,
+    frame: &Frame,
+    motion: &Motion,
+    eff: &Effective,
+    before: &ContactHistory<N, T>,
+    after: &ContactHistory<N, T>,
+    cf: &ContactForce,
+    dt: f64,
+) -> (f64, f64) {
+    let rate = -motion.v_ij.dot(frame.normal);
+    let mut h = before.normal;
+    let f_el = law.normal.force(frame.overlap, 0.0, eff, &mut h);
+    let d_n = (cf.normal_force - f_el) * rate * dt;
+    if !T::NEEDS_ROTATION {
+        return (d_n, 0.0);
+    }
+    let f_t = cf.tangential_force;
+    let p_t = f_t.dot(motion.v_ij) + cf.torque_i.dot(motion.w_i) + cf.torque_j.dot(motion.w_j);
+    let stored = law.tangential.elastic_energy(&after.tangential)
+        - law.tangential.elastic_energy(&before.tangential);
+    (d_n, -p_t * dt - stored)
 }
 
 /// Runs `f`; with `warm`, on a rayon pool, lets another worker spin until `f` is done (it runs
@@ -198,8 +264,10 @@ fn separate<H: Copy + Default + PartialEq>(hist: &mut H, has_history: bool) {
     }
 }
 
+/// One chunk's forces; with `DISS`, also the energy its contacts dissipate (a separate
+/// monomorphic copy: without it not one extra instruction runs).
 #[inline]
-fn kernel<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool>(
+fn kernel<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool, const DISS: bool>(
     ctx: &Ctx<'_, N, T>,
     job: Job<'_, ContactHistory<N, T>>,
 ) -> ChunkOut {
@@ -207,6 +275,7 @@ fn kernel<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool>(
     let rot = I::ROTATION && T::NEEDS_ROTATION;
     let mut st = ChunkStats::default();
     let mut reactions = Vec::new();
+    let mut diss = Ledger::default();
     let bed_base = ctx.bed_start[job.a] as usize;
     let pp_base = ctx.pp_start[job.a] as usize;
     let mut seen = 0;
@@ -233,6 +302,20 @@ fn kernel<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool>(
                     w_j: DVec3::ZERO,
                 };
                 let cf = ctx.laws.pg.force(&frame, &motion, &eff, ctx.dt, &mut h);
+                if DISS {
+                    let (d_n, d_t) = dissipation(
+                        &ctx.laws.pg,
+                        &frame,
+                        &motion,
+                        &eff,
+                        &ent.hist,
+                        &h,
+                        &cf,
+                        ctx.dt,
+                    );
+                    diss.normal += d_n;
+                    diss.tangential += d_t;
+                }
                 if has_history {
                     ent.hist = h;
                 }
@@ -243,6 +326,10 @@ fn kernel<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool>(
                 st.pg += 1;
                 st.max_ov = st.max_ov.max(frame.overlap / (2.0 * r));
             } else {
+                if DISS {
+                    // A spring dropped at separation: its energy is gone.
+                    diss.tangential += ctx.laws.pg.tangential.elastic_energy(&ent.hist.tangential);
+                }
                 separate(&mut ent.hist, has_history);
             }
         }
@@ -266,6 +353,20 @@ fn kernel<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool>(
                         },
                     };
                     let cf = ctx.laws.pp.force(&frame, &motion, &eff, ctx.dt, &mut h);
+                    if DISS {
+                        let (d_n, d_t) = dissipation(
+                            &ctx.laws.pp,
+                            &frame,
+                            &motion,
+                            &eff,
+                            &ent.hist,
+                            &h,
+                            &cf,
+                            ctx.dt,
+                        );
+                        diss.normal += d_n;
+                        diss.tangential += d_t;
+                    }
                     if has_history {
                         ent.hist = h;
                     }
@@ -280,6 +381,10 @@ fn kernel<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool>(
                     st.pp += 2;
                     st.max_ov = st.max_ov.max(frame.overlap / (2.0 * r.min(rj)));
                 } else {
+                    if DISS {
+                        diss.tangential +=
+                            ctx.laws.pp.tangential.elastic_energy(&ent.hist.tangential);
+                    }
                     separate(&mut ent.hist, has_history);
                 }
             }
@@ -304,5 +409,6 @@ fn kernel<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool>(
     ChunkOut {
         stats: st,
         reactions,
+        dissipated: diss,
     }
 }

@@ -39,7 +39,7 @@ pub use lists::{RESORT_EVERY, RESORT_EVERY_EXACT, SHIFT_RANGE};
 
 use self::forces::with_warm;
 use self::lists::ContactLists;
-use self::state::{Clock, Columns, Watch};
+use self::state::{Clock, Columns, Ledger, Watch};
 use crate::{RunStats, SoftConfig, SoftError, SoftOutcome, StopReason};
 
 /// The pair laws of the two contact classes (thesis §3.5.3: k_npg, e_pg and k_npp, e_pp).
@@ -80,6 +80,9 @@ pub struct Engine<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool>
     pub(crate) watch: Watch,
     pub(crate) clock: Clock,
     pub(crate) stats: RunStats,
+    /// Energy dissipated by the contacts and carried out by exits so far (with
+    /// `cfg.track_dissipation`).
+    pub(crate) ledger: Ledger,
     pool: Option<rayon::ThreadPool>,
     /// Whether the current call runs on the pool's own threads ([`Engine::run_steps`]).
     in_pool: bool,
@@ -173,6 +176,7 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
             watch,
             clock: Clock { t0: time, step: 0 },
             stats: RunStats::default(),
+            ledger: Ledger::default(),
             cfg,
             pool,
             in_pool: false,

@@ -39,6 +39,9 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
                 };
                 self.watch.recorder.exit(&rec);
                 obs.exit(&rec);
+                if self.cfg.track_dissipation {
+                    self.ledger.exited += self.mechanical_energy_of(i);
+                }
                 self.remove(i);
                 exited = true;
                 continue;

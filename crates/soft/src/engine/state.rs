@@ -141,3 +141,16 @@ pub(crate) struct Clock {
     pub(crate) t0: f64,
     pub(crate) step: u64,
 }
+
+/// The energy ledger since t = 0, J: what the contacts dissipated, split by slot, and what the
+/// exited particles carried away (accumulated only with
+/// [`SoftConfig::track_dissipation`](crate::SoftConfig::track_dissipation); zero otherwise).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub(crate) struct Ledger {
+    /// By the normal laws (dashpot, and what the max(0, ·) clamp of (3.33) removes), J.
+    pub(crate) normal: f64,
+    /// By the tangential laws (Coulomb sliding, springs dropped at separation), J.
+    pub(crate) tangential: f64,
+    /// Kinetic + potential energy of the particles at their exit, J.
+    pub(crate) exited: f64,
+}
