@@ -34,5 +34,5 @@ pub use error::SoftError;
 pub use outcome::{RunStats, SoftOutcome, StopReason};
 pub use registry::{
     EngineVisitor, LawChoice, NormalChoice, PairParams, RunChoice, TangentialChoice, check_choice,
-    run, with_engine,
+    run, with_engine, with_restored,
 };

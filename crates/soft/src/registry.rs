@@ -90,7 +90,7 @@ pub struct RunChoice {
     pub conventions: Conventions,
 }
 
-/// A generic action on a freshly built engine, whatever its concrete type.
+/// A generic action on a freshly built (or restored) engine, whatever its concrete type.
 pub trait EngineVisitor {
     /// The result.
     type Output;
@@ -114,7 +114,7 @@ fn cundall(p: &PairParams) -> Result<CundallStrack, SoftError> {
     CundallStrack::new(k_t, p.mu).map_err(SoftError::from)
 }
 
-/// Builds the engine for `choice` and hands it to `visitor` (the single dispatch point).
+/// Builds the engine for `choice` and hands it to `visitor`.
 ///
 /// # Errors
 /// [`SoftError`] for invalid parameters or state, or whatever the visitor returns.
@@ -122,6 +122,79 @@ pub fn with_engine<V: EngineVisitor>(
     system: System,
     choice: &RunChoice,
     cfg: SoftConfig,
+    visitor: V,
+) -> Result<V::Output, SoftError> {
+    dispatch(Fresh { system, cfg }, choice, visitor)
+}
+
+/// Restores the engine of `choice` from [`Engine::checkpoint`] bytes and hands it to
+/// `visitor`: the same laws, integrator and neighbour search as [`with_engine`] derives from
+/// `choice`, then [`Engine::restore`] (state, contact histories, integrator state, counters and
+/// dissipated energy continue from the checkpoint, so the run goes on bit for bit as if
+/// uninterrupted). The run settings are the checkpoint's ([`Engine::set_stop_rule`] extends
+/// them).
+///
+/// # Errors
+/// [`SoftError::CheckpointMismatch`] when the checkpoint was written by another engine type
+/// (laws, integrator, rotation, particle contacts) or format version; [`SoftError::Core`]
+/// when the bytes do not decode (never a panic, whatever the bytes); as [`with_engine`] for
+/// an invalid `choice`; whatever the visitor returns.
+pub fn with_restored<V: EngineVisitor>(
+    bytes: &[u8],
+    choice: &RunChoice,
+    visitor: V,
+) -> Result<V::Output, SoftError> {
+    dispatch(Restored { bytes }, choice, visitor)
+}
+
+/// Where an engine comes from: a fresh state, or a checkpoint.
+trait Origin {
+    fn build<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool>(
+        self,
+        laws: ClassLaws<N, T>,
+        integ: I,
+        method: Method,
+    ) -> Result<Engine<N, T, I, PP>, SoftError>;
+}
+
+/// A validated state and its run settings ([`Engine::new`]).
+struct Fresh {
+    system: System,
+    cfg: SoftConfig,
+}
+
+impl Origin for Fresh {
+    fn build<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool>(
+        self,
+        laws: ClassLaws<N, T>,
+        integ: I,
+        method: Method,
+    ) -> Result<Engine<N, T, I, PP>, SoftError> {
+        Engine::new(self.system, laws, integ, method, self.cfg)
+    }
+}
+
+/// Checkpoint bytes ([`Engine::restore`]).
+struct Restored<'a> {
+    bytes: &'a [u8],
+}
+
+impl Origin for Restored<'_> {
+    fn build<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool>(
+        self,
+        laws: ClassLaws<N, T>,
+        integ: I,
+        method: Method,
+    ) -> Result<Engine<N, T, I, PP>, SoftError> {
+        Engine::restore(self.bytes, laws, integ, method)
+    }
+}
+
+/// The single dispatch point: `choice` matched once to a specialised engine built from
+/// `origin`, handed to `visitor`.
+fn dispatch<O: Origin, V: EngineVisitor>(
+    origin: O,
+    choice: &RunChoice,
     visitor: V,
 ) -> Result<V::Output, SoftError> {
     use NormalChoice as Nc;
@@ -137,7 +210,7 @@ pub fn with_engine<V: EngineVisitor>(
                 pp: PairLaw::frictionless(lsd::<false>(pp)?),
             }
             .with_conventions(c);
-            pick::<Lsd, Frictionless, Translational, V>(system, laws, choice, cfg, visitor)
+            pick::<Lsd, Frictionless, Translational, O, V>(origin, laws, choice, visitor)
         }
         (Nc::LsdNoAttraction, Tc::Frictionless) => {
             let laws = ClassLaws {
@@ -145,8 +218,8 @@ pub fn with_engine<V: EngineVisitor>(
                 pp: PairLaw::frictionless(lsd::<true>(pp)?),
             }
             .with_conventions(c);
-            pick::<LsdNoAttraction, Frictionless, Translational, V>(
-                system, laws, choice, cfg, visitor,
+            pick::<LsdNoAttraction, Frictionless, Translational, O, V>(
+                origin, laws, choice, visitor,
             )
         }
         (Nc::Lsd, Tc::CundallStrack) => {
@@ -155,7 +228,7 @@ pub fn with_engine<V: EngineVisitor>(
                 pp: PairLaw::new(lsd::<false>(pp)?, cundall(pp)?),
             }
             .with_conventions(c);
-            pick::<Lsd, CundallStrack, Rotational, V>(system, laws, choice, cfg, visitor)
+            pick::<Lsd, CundallStrack, Rotational, O, V>(origin, laws, choice, visitor)
         }
         (Nc::LsdNoAttraction, Tc::CundallStrack) => {
             let laws = ClassLaws {
@@ -163,72 +236,59 @@ pub fn with_engine<V: EngineVisitor>(
                 pp: PairLaw::new(lsd::<true>(pp)?, cundall(pp)?),
             }
             .with_conventions(c);
-            pick::<LsdNoAttraction, CundallStrack, Rotational, V>(
-                system, laws, choice, cfg, visitor,
-            )
+            pick::<LsdNoAttraction, CundallStrack, Rotational, O, V>(origin, laws, choice, visitor)
         }
     }
 }
 
-struct Build<N: NormalLaw, T: TangentialLaw, V, const PP: bool> {
-    system: System,
+/// Everything but the integrator, for the scheme's visitor.
+struct Parts<N: NormalLaw, T: TangentialLaw, O, V> {
+    origin: O,
     laws: ClassLaws<N, T>,
     method: Method,
-    cfg: SoftConfig,
     visitor: V,
 }
 
-impl<N: NormalLaw, T: TangentialLaw, V: EngineVisitor, const PP: bool> SchemeVisitor
-    for Build<N, T, V, PP>
+/// [`Parts`] with particle contacts fixed at the type level.
+struct Build<N: NormalLaw, T: TangentialLaw, O, V, const PP: bool>(Parts<N, T, O, V>);
+
+impl<N: NormalLaw, T: TangentialLaw, O: Origin, V: EngineVisitor, const PP: bool> SchemeVisitor
+    for Build<N, T, O, V, PP>
 {
     type Output = Result<V::Output, SoftError>;
     fn visit<I: Integrator>(self, integ: I) -> Self::Output {
-        let engine =
-            Engine::<N, T, I, PP>::new(self.system, self.laws, integ, self.method, self.cfg)?;
-        self.visitor.visit(engine)
+        let p = self.0;
+        let engine = p.origin.build::<N, T, I, PP>(p.laws, integ, p.method)?;
+        p.visitor.visit(engine)
+    }
+}
+
+impl<N: NormalLaw, T: TangentialLaw, O, V> Parts<N, T, O, V> {
+    fn into_build<const PP: bool>(self) -> Build<N, T, O, V, PP> {
+        Build(self)
     }
 }
 
 /// Whether a tangential law's engines are instantiated with rotation (type-level, so that
 /// frictionless laws never instantiate rotating engines).
 trait RotationSet {
-    fn dispatch<N: NormalLaw, T: TangentialLaw, V: EngineVisitor>(
+    fn dispatch<N: NormalLaw, T: TangentialLaw, O: Origin, V: EngineVisitor>(
         pp: bool,
         rotation: bool,
         scheme_choice: Scheme,
-        build: Parts<N, T, V>,
+        build: Parts<N, T, O, V>,
     ) -> Result<V::Output, SoftError>;
-}
-
-struct Parts<N: NormalLaw, T: TangentialLaw, V> {
-    system: System,
-    laws: ClassLaws<N, T>,
-    method: Method,
-    cfg: SoftConfig,
-    visitor: V,
-}
-
-impl<N: NormalLaw, T: TangentialLaw, V> Parts<N, T, V> {
-    fn into_build<const PP: bool>(self) -> Build<N, T, V, PP> {
-        Build {
-            system: self.system,
-            laws: self.laws,
-            method: self.method,
-            cfg: self.cfg,
-            visitor: self.visitor,
-        }
-    }
 }
 
 struct Translational;
 struct Rotational;
 
 impl RotationSet for Translational {
-    fn dispatch<N: NormalLaw, T: TangentialLaw, V: EngineVisitor>(
+    fn dispatch<N: NormalLaw, T: TangentialLaw, O: Origin, V: EngineVisitor>(
         pp: bool,
         _rotation: bool,
         s: Scheme,
-        b: Parts<N, T, V>,
+        b: Parts<N, T, O, V>,
     ) -> Result<V::Output, SoftError> {
         if pp {
             scheme::<false, _, _>(s, b.into_build::<true>())
@@ -239,11 +299,11 @@ impl RotationSet for Translational {
 }
 
 impl RotationSet for Rotational {
-    fn dispatch<N: NormalLaw, T: TangentialLaw, V: EngineVisitor>(
+    fn dispatch<N: NormalLaw, T: TangentialLaw, O: Origin, V: EngineVisitor>(
         pp: bool,
         rotation: bool,
         s: Scheme,
-        b: Parts<N, T, V>,
+        b: Parts<N, T, O, V>,
     ) -> Result<V::Output, SoftError> {
         match (pp, rotation) {
             (true, true) => scheme::<true, _, _>(s, b.into_build::<true>()),
@@ -254,11 +314,10 @@ impl RotationSet for Rotational {
     }
 }
 
-fn pick<N: NormalLaw, T: TangentialLaw, R: RotationSet, V: EngineVisitor>(
-    system: System,
+fn pick<N: NormalLaw, T: TangentialLaw, R: RotationSet, O: Origin, V: EngineVisitor>(
+    origin: O,
     laws: ClassLaws<N, T>,
     choice: &RunChoice,
-    cfg: SoftConfig,
     visitor: V,
 ) -> Result<V::Output, SoftError> {
     // `check_choice` has accepted the key and the rotation.
@@ -269,10 +328,9 @@ fn pick<N: NormalLaw, T: TangentialLaw, R: RotationSet, V: EngineVisitor>(
         rotation,
         choice.scheme,
         Parts {
-            system,
+            origin,
             laws,
             method,
-            cfg,
             visitor,
         },
     )
@@ -298,7 +356,7 @@ fn scheme_not_in_registry(scheme: Scheme) -> SoftError {
 
 /// Checks, without building anything, that `choice` is a combination the registry holds: a
 /// known neighbour-search key, an integrator of [`SCHEMES`], rotation only with a tangential
-/// law that exerts torques. [`with_engine`] starts with it; a caller that builds a state first
+/// law that exerts torques. [`with_engine`] and [`with_restored`] start with it; a caller that builds a state first
 /// calls it to reject a choice before any work starts.
 ///
 /// # Errors
