@@ -9,10 +9,7 @@
 //!
 //! which holds up to the integrator's error (E_exited: the kinetic and potential energy the
 //! exited particles took out of the system). How well it closes in discrete time is measured in
-//! `tests/energy_balance.rs`: to ~1e-7 of E(0) with e = 1 and no friction (velocity Verlet,
-//! dt = t_c/100), and to a fraction of a percent of the dissipated energy with damping and
-//! friction, the residual coming from evaluating the dissipated power once per step at the
-//! force point (see [`Energy`]).
+//! `tests/energy_balance.rs` (see [`Energy`]).
 
 use std::collections::HashSet;
 
@@ -32,11 +29,24 @@ use crate::Engine;
 /// The dissipated terms add up, per contact and per step, the power the contact removes
 /// evaluated once, at the force point, with the velocities the integrator hands to the laws
 /// (a one-point quadrature): for the normal slot (F_n − F_el(δ)) δ̇ dt, for the tangential
-/// slot −P_t dt − ΔE_t (work of F_t and its torques, minus the change of the spring energy).
-/// The integrator applies the same forces over a step centred a little differently (e.g.
-/// velocity Verlet's half-step velocity lags by dt/2), so the balance is not exact: its
-/// residual is O(dt/t_c) of the dissipated energy with a lagging velocity estimate and
-/// O((dt/t_c)²) with a centred one, plus the integrator's own error on the conservative part.
+/// slot −P_t dt − ΔE_t (work of F_t and its torques, minus the change of the spring energy,
+/// which is exact). The integrator applies those forces over a step centred a little
+/// differently, so the balance is not exact. Its residual, measured on the test scenes
+/// (`tests/energy_balance.rs`, dt = t_c/190 against a grain unless said):
+///
+/// | run | worst \|E.total() − E(0)\| |
+/// |---|---|
+/// | e = 1, μ = 0, velocity Verlet, dt = t_c/960 (nothing dissipates) | 7.9e-7 of E(0) (2.2e-5 at t_c/190; ∝ dt²) |
+/// | head-on impact on a grain, e = 0.5 or 0.84, dt = t_c/2900 | 7e-7 of the impact energy |
+/// | e = 0.84/0.99, μ = 0.3, 60 grains: velocity Verlet, full-step velocity | 3.5e-4 of D_n + D_t |
+/// | the same, Störmer / Gear 4 | 2.3e-4 / 2.7e-4 of D_n + D_t |
+/// | the same, velocity Verlet, half-step velocity (lags by dt/2; the thesis's default) | 1.4e-2 of D_n + D_t |
+///
+/// With the half-step velocity the residual is first order: it halves with dt (7.8e-3 at
+/// t_c/380, 4.0e-3 at t_c/760). With the other estimates it stays about 2e-4 when dt is
+/// halved or quartered (over the same number of steps, hence a shorter run), so that part is
+/// not the quadrature's; its source was not pinned down. Dropping the dissipated terms leaves
+/// the balance open by about all of them.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Energy {
     /// Kinetic energy (translation, and rotation when integrated, I = (2/5) m R²), J.
