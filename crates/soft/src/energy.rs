@@ -212,7 +212,8 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
     /// Per mobile particle, in the engine's current order (that of [`Engine::positions`] and
     /// [`Engine::ids`]): how many bed grains and other particles it touches now (overlap
     /// δ > 0, (3.18)), each pair counted for both particles; the coordination number of a
-    /// snapshot.
+    /// snapshot. Other particles count only with particle contacts on (`PP`; in tracer mode
+    /// particles do not interact).
     pub fn contact_counts(&self) -> Vec<u32> {
         let mut counts = vec![0u32; self.cols.len()];
         self.for_each_touching(|t| match t {
