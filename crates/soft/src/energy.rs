@@ -22,8 +22,8 @@ use crate::Engine;
 /// Energy of the mobile particles and their contacts (J).
 ///
 /// [`Energy::total`] sums every field, so that with dissipation tracking it is conserved: it
-/// stays at its initial value up to the integrator's error (and drops by what an exiting
-/// particle carries away).
+/// stays at its initial value up to the integrator's error, exits included (their share is
+/// [`Energy::exited`]). Without tracking the ledger fields stay 0 and the total decreases.
 ///
 /// # Discrete time
 /// The dissipated terms add up, per contact and per step, the power the contact removes
