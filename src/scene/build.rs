@@ -589,6 +589,9 @@ impl Scene {
             rest_check_interval: 1e-3,
             rest_radius: self.rest_radius_over_d * bed_d,
             gravity: DVec3::new(0.0, 0.0, -self.gravity),
+            // The energy ledger costs ~7 % of a step: on only when an output asks for it
+            // (`tamis run` with `outputs.energy_interval`).
+            track_dissipation: false,
         };
         // The engine's own check, in case it asks more than the scene's checks above.
         config.validate()?;
