@@ -13,7 +13,10 @@
 //! the values the thesis leaves unstated are documented in `docs/soft.md`).
 
 mod build;
+mod check;
 mod error;
+mod file;
+mod keys;
 
 use serde::{Deserialize, Serialize};
 use tamis_core::{Material, StopRule, System};
@@ -21,7 +24,10 @@ use tamis_event::{EventConfig, RootMethod, TcPairRule};
 use tamis_integrate::Scheme;
 use tamis_soft::{NormalChoice, RunChoice, SoftConfig, TangentialChoice};
 
+pub use check::{CheckReport, ContactClassReport, estimates};
 pub use error::SceneError;
+pub use file::{Location, SceneFile, SceneFileError, SceneFileErrorKind};
+pub use keys::{KeyDoc, key_docs};
 
 /// Geometric trapping threshold Φ_a = (2/√3 − 1)⁻¹ ≈ 6.46 (Lominé 2007 eq. (1.9)): below it a
 /// particle can be too large for the narrowest neck of three touching bed spheres.
@@ -33,7 +39,7 @@ pub const EVENT_BUDGET_FLOOR: u64 = 2_000_000;
 
 /// The fixed bed.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case")]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum BedSpec {
     /// A Powell sequential-deposition packing (Lominé 2007 §3.3).
     Powell {
@@ -60,6 +66,7 @@ pub enum BedSpec {
 
 /// One blob of identical particles, released at rest (or with `velocity`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct BlobSpec {
     /// Number of particles N (≥ 1).
     pub count: i64,
@@ -80,6 +87,7 @@ pub struct BlobSpec {
 
 /// Contact laws and their per-class parameters (Lominé 2007 §3.5.3).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct ContactSpec {
     /// Normal law.
     pub normal: NormalChoice,
@@ -105,6 +113,7 @@ pub struct ContactSpec {
 
 /// Effects switched on or off.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Effects {
     /// Tangential forces (friction).
     pub friction: bool,
@@ -117,6 +126,7 @@ pub struct Effects {
 
 /// What is recorded.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct ObserverSpec {
     /// Interval between moment samples, s.
     pub sample_interval: f64,
@@ -265,8 +275,9 @@ fn default_gravity() -> f64 {
     tamis_core::G
 }
 
-/// A complete percolation scene.
+/// A complete percolation scene. In a scene file every key is optional (see [`SceneFile`]).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Scene {
     /// Engine that runs the scene (default soft).
     #[serde(default)]
@@ -315,6 +326,37 @@ pub struct Scene {
     /// Event-driven engine settings (used when `engine = "event"`).
     #[serde(default)]
     pub event: EventSpec,
+    /// Bounds checked before anything is allocated.
+    #[serde(default)]
+    pub limits: Limits,
+}
+
+/// Bounds a scene is checked against before any bed or blob is generated (the `[limits]`
+/// section), so that a typo such as `count = 1000000000000` is refused at once instead of
+/// exhausting the memory. Raise them in the scene file for a genuinely bigger run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Limits {
+    /// Largest number of mobile particles (all blobs, or a data file's), default
+    /// [`Limits::DEFAULT_MAX`] (about 80 GB at the measured ~0.8 kB per particle).
+    pub max_particles: u64,
+    /// Largest bed, in spheres, estimated before generation from the bed's volume at the
+    /// Powell packing fraction 0.6 (Lominé 2007 §3.3), default [`Limits::DEFAULT_MAX`].
+    pub max_bed_spheres: u64,
+}
+
+impl Limits {
+    /// The default of both limits: 10⁸ (the packing generator's own `MAX_COUNT`).
+    pub const DEFAULT_MAX: u64 = 100_000_000;
+}
+
+impl Default for Limits {
+    fn default() -> Self {
+        Self {
+            max_particles: Self::DEFAULT_MAX,
+            max_bed_spheres: Self::DEFAULT_MAX,
+        }
+    }
 }
 
 /// A validated scene, ready to run on either engine.
@@ -441,6 +483,7 @@ impl Scene {
             threads: 1,
             outputs: Outputs::default(),
             event: EventSpec::default(),
+            limits: Limits::default(),
         }
     }
 
@@ -475,14 +518,44 @@ impl Scene {
         }
     }
 
-    /// Parses a scene from TOML. Keys added after a scene file was written (`engine`,
-    /// `gravity`, `[event]`, …) take their defaults.
+    /// Parses a scene from TOML: [`Scene::load`] with origin `"scene"` and no overrides. Every
+    /// key left out takes its default; an unknown key is an error.
     ///
     /// # Errors
-    /// [`SceneError::Toml`] with the parser's message (it names the key, and lists the valid
-    /// names of an unknown variant).
+    /// [`SceneError::File`] with the located [`SceneFileError`].
     pub fn from_toml(text: &str) -> Result<Self, SceneError> {
-        Ok(toml::from_str(text)?)
+        Ok(Self::load(text, "scene", &[])?)
+    }
+
+    /// Parses a scene file's `text` (named `origin` in messages) and applies the `--set`
+    /// `overrides` (`"contact.e_pg=0.6"`); see [`SceneFile::parse`]. To locate the errors of a
+    /// later [`Scene::build`], keep the [`SceneFile`] (its `build`), or use
+    /// [`SceneFileError::from_build`].
+    ///
+    /// # Errors
+    /// [`SceneFileError`], located at the line and column of the key (or at the override).
+    pub fn load(text: &str, origin: &str, overrides: &[String]) -> Result<Self, SceneFileError> {
+        SceneFile::parse(text, origin, overrides).map(|f| f.scene)
+    }
+
+    /// The default scene ([`Scene::thesis_default`]) as a scene file with every key, optional
+    /// ones included as commented-out lines, each commented with its meaning, unit, allowed
+    /// values and the thesis section it comes from. It parses back to exactly
+    /// [`Scene::thesis_default`].
+    pub fn default_toml() -> String {
+        Self::thesis_default()
+            .to_toml_resolved()
+            .expect("the default scene serialises")
+    }
+
+    /// This scene as a commented scene file with every key (the layout of
+    /// [`Scene::default_toml`]): what `tamis scene show` prints and the run folder's
+    /// `scene.toml` holds. It parses back to `self`.
+    ///
+    /// # Errors
+    /// [`SceneError::TomlWrite`] if serialisation fails.
+    pub fn to_toml_resolved(&self) -> Result<String, SceneError> {
+        keys::render(self)
     }
 
     /// Renders the scene as TOML.
