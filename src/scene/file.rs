@@ -366,6 +366,8 @@ fn collect(
 ) {
     for (k, v) in table {
         let path = join(prefix, k.get_ref());
+        // The key's own position, where an unknown key is reported.
+        out.insert(format!("{path}{KEY_MARK}"), index.location(k.span().start));
         match v.get_ref() {
             DeValue::Table(t) => {
                 out.insert(path.clone(), index.location(k.span().start));
@@ -484,6 +486,10 @@ fn apply_override(user: &mut Table, text: &str) -> Result<(String, Value), Strin
 
 type KeyError = (String, Location, SceneFileErrorKind);
 
+/// Suffix of the entries of the location map that hold a key's own position (a leaf's entry
+/// holds its value's).
+const KEY_MARK: &str = "\u{0}key";
+
 /// Checks every key of the user's table against the schema; reports the first bad key in file
 /// order (overrides after the file).
 fn check_keys(
@@ -527,13 +533,20 @@ fn walk(
         let np = join(norm, k);
         let loc = lookup(locations, &p);
         let Some((_, is_table, is_array)) = valid.iter().find(|(n, ..)| n == k) else {
+            let loc = locations
+                .get(&format!("{p}{KEY_MARK}"))
+                .cloned()
+                .unwrap_or(loc);
             let names: Vec<String> = valid.iter().map(|(n, ..)| n.clone()).collect();
+            // Close in edit distance (a typo) or sharing a long prefix (a shortened name).
             let suggestion = names
                 .iter()
-                .map(|n| (strsim::levenshtein(n, k), n))
-                .filter(|(d, n)| *d <= 2.max(n.len() / 3))
-                .min_by_key(|(d, _)| *d)
-                .map(|(_, n)| n.clone())
+                .filter(|n| {
+                    strsim::levenshtein(n, k) <= 2.max(n.len() / 3)
+                        || strsim::jaro_winkler(n, k) >= 0.85
+                })
+                .max_by(|a, b| strsim::jaro_winkler(a, k).total_cmp(&strsim::jaro_winkler(b, k)))
+                .cloned()
                 .or_else(|| other_kind_hint(norm, k, docs));
             errors.push((
                 p.clone(),
@@ -598,7 +611,7 @@ fn other_kind_hint(norm: &str, key: &str, docs: &[KeyDoc]) -> Option<String> {
         .then(|| docs.iter().find(|d| d.path == format!("bed.{key}")))
         .flatten()
         .and_then(|d| d.bed_kind)
-        .map(|kind| format!("kind = \"{kind}\" (`{key}` is a key of that bed kind)"))
+        .map(|kind| format!("kind = \"{kind}\""))
 }
 
 fn short(v: &Value) -> String {

@@ -455,7 +455,7 @@ fn leaf_of(path: &str) -> &str {
 const COLUMN: usize = 30;
 
 fn line(out: &mut String, assignment: &str, doc: &str) {
-    let pad = COLUMN.saturating_sub(assignment.chars().count()).max(1);
+    let pad = COLUMN.saturating_sub(assignment.chars().count()).max(2);
     out.push_str(assignment);
     out.push_str(&" ".repeat(pad));
     out.push_str("# ");

@@ -142,7 +142,7 @@ fn an_integrator_outside_the_soft_registry_is_refused_with_the_valid_ones() {
         .unwrap()
         .replace("\"VelocityVerletHalf\"", "\"Leapfrog\"");
     let e = Scene::from_toml(&t).unwrap_err();
-    assert!(matches!(e, SceneError::Toml(_)), "{e}");
+    assert!(matches!(e, SceneError::File(_)), "{e}");
     let e = e.to_string();
     assert!(e.contains("Leapfrog") && e.contains("Gear4"), "{e}");
 }
