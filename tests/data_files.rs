@@ -32,25 +32,84 @@ fn the_good_file_loads() {
 #[test]
 fn bad_files_name_the_atom_and_the_line() {
     let cut_velocities = GOOD.trim_end().rsplit_once('\n').unwrap().0.to_string();
-    let e = fails(&cut_velocities, &["declares 3 atoms (line 3)", "Velocities section has 2", "cut short"]);
-    assert!(matches!(e, LammpsError::Count { section: "Velocities", found: 2, .. }));
+    let e = fails(
+        &cut_velocities,
+        &[
+            "declares 3 atoms (line 3)",
+            "Velocities section has 2",
+            "cut short",
+        ],
+    );
+    assert!(matches!(
+        e,
+        LammpsError::Count {
+            section: "Velocities",
+            found: 2,
+            ..
+        }
+    ));
     let cut_atoms = GOOD.replace("3 2 0.016 2500 0.08 0.08 0.008\n", "");
     fails(&cut_atoms, &["declares 3 atoms", "Atoms section has 2"]);
     let table: &[(String, &[&str])] = &[
-        (GOOD.replace("3 0 0 0 0 0 0", "2 0 0 0 0 0 0"), &["line 19: atom 2: a second velocity (the first is on line 18)"]),
-        (GOOD.replace("3 0 0 0 0 0 0", "7 0 0 0 0 0 0"), &["line 19: atom 7: a velocity for an atom id the Atoms section does not have"]),
-        (GOOD.replace("2 1 0.0016 7800 0.072", "1 1 0.0016 7800 0.072"), &["line 12: atom 1: the id appears twice (first on line 11)"]),
-        (GOOD.replace("0.072 0.07 0.2253", "0.0705 0.07 0.2253"), &["line 11: atom 1: overlaps atom 2 (line 12)", "1 % of the smaller diameter"]),
-        (GOOD.replace("0.072 0.07 0.2253", "0.07 0.07 0.2253"), &["atom 1: overlaps atom 2"]),
-        (GOOD.replace("0.08 0.08 0.008", "0.08 0.08 0.5"), &["line 13: atom 3: z = 0.5 is outside the box [0, 0.3]"]),
-        (GOOD.replace("0.07 0.07 0.2253", "0.07 nan 0.2253"), &["line 11: atom 1: position", "not finite"]),
-        (GOOD.replace("0.0016 7800 0.072", "0 7800 0.072"), &["line 12: atom 2: diameter = 0 must be finite and > 0"]),
-        (GOOD.replace("0.0016 7800 0.072", "0.0016 -7800 0.072"), &["line 12: atom 2: density = -7800 must be finite and > 0"]),
-        (GOOD.replace("3 2 0.016", "3 0 0.016"), &["line 13: atom 3: atom type 0"]),
-        (GOOD.replace("2 0.5 0 -1 0 0 3", "2 0.5 0 inf 0 0 3"), &["line 18: atom 2: velocity component inf is not finite"]),
-        (GOOD.replace("0 0.16 xlo xhi", "0.2 0.16 xlo xhi"), &["xlo < xhi"]),
-        (GOOD.replace("0 0.3 zlo zhi\n", ""), &["lacks one of the xlo xhi"]),
-        (GOOD.replace("0.072 0.07 0.2253", "0.072 abc 0.2253"), &["line 12", "\"abc\" is not a number"]),
+        (
+            GOOD.replace("3 0 0 0 0 0 0", "2 0 0 0 0 0 0"),
+            &["line 19: atom 2: a second velocity (the first is on line 18)"],
+        ),
+        (
+            GOOD.replace("3 0 0 0 0 0 0", "7 0 0 0 0 0 0"),
+            &["line 19: atom 7: a velocity for an atom id the Atoms section does not have"],
+        ),
+        (
+            GOOD.replace("2 1 0.0016 7800 0.072", "1 1 0.0016 7800 0.072"),
+            &["line 12: atom 1: the id appears twice (first on line 11)"],
+        ),
+        (
+            GOOD.replace("0.072 0.07 0.2253", "0.0705 0.07 0.2253"),
+            &[
+                "line 11: atom 1: overlaps atom 2 (line 12)",
+                "1 % of the smaller diameter",
+            ],
+        ),
+        (
+            GOOD.replace("0.072 0.07 0.2253", "0.07 0.07 0.2253"),
+            &["atom 1: overlaps atom 2"],
+        ),
+        (
+            GOOD.replace("0.08 0.08 0.008", "0.08 0.08 0.5"),
+            &["line 13: atom 3: z = 0.5 is outside the box [0, 0.3]"],
+        ),
+        (
+            GOOD.replace("0.07 0.07 0.2253", "0.07 nan 0.2253"),
+            &["line 11: atom 1: position", "not finite"],
+        ),
+        (
+            GOOD.replace("0.0016 7800 0.072", "0 7800 0.072"),
+            &["line 12: atom 2: diameter = 0 must be finite and > 0"],
+        ),
+        (
+            GOOD.replace("0.0016 7800 0.072", "0.0016 -7800 0.072"),
+            &["line 12: atom 2: density = -7800 must be finite and > 0"],
+        ),
+        (
+            GOOD.replace("3 2 0.016", "3 0 0.016"),
+            &["line 13: atom 3: atom type 0"],
+        ),
+        (
+            GOOD.replace("2 0.5 0 -1 0 0 3", "2 0.5 0 inf 0 0 3"),
+            &["line 18: atom 2: velocity component inf is not finite"],
+        ),
+        (
+            GOOD.replace("0 0.16 xlo xhi", "0.2 0.16 xlo xhi"),
+            &["xlo < xhi"],
+        ),
+        (
+            GOOD.replace("0 0.3 zlo zhi\n", ""),
+            &["lacks one of the xlo xhi"],
+        ),
+        (
+            GOOD.replace("0.072 0.07 0.2253", "0.072 abc 0.2253"),
+            &["line 12", "\"abc\" is not a number"],
+        ),
     ];
     for (text, want) in table {
         fails(text, want);
@@ -60,7 +119,9 @@ fn bad_files_name_the_atom_and_the_line() {
 #[test]
 fn periodic_images_overlap_too_and_touching_spheres_are_fine() {
     // Two particles across the periodic x boundary, 1 mm apart through it.
-    let wrap = GOOD.replace("0.07 0.07 0.2253", "0.0002 0.07 0.2253").replace("0.072 0.07 0.2253", "0.1598 0.07 0.2253");
+    let wrap = GOOD
+        .replace("0.07 0.07 0.2253", "0.0002 0.07 0.2253")
+        .replace("0.072 0.07 0.2253", "0.1598 0.07 0.2253");
     fails(&wrap, &["atom 1: overlaps atom 2"]);
     // Exactly touching, and overlapping by 0.5 % of d (a soft contact): accepted.
     for x in ["0.0716", "0.071592"] {
@@ -97,6 +158,11 @@ fn every_peer_scene_loads() {
     assert!(n > 0);
     // A device is refused rather than read for ever.
     if std::path::Path::new("/dev/zero").exists() {
-        assert!(LammpsData::read("/dev/zero").unwrap_err().to_string().contains("not a regular file"));
+        assert!(
+            LammpsData::read("/dev/zero")
+                .unwrap_err()
+                .to_string()
+                .contains("not a regular file")
+        );
     }
 }

@@ -37,7 +37,10 @@ fn exercise(bytes: &[u8]) {
 #[test]
 fn the_base_scene_builds_and_every_line_edit_is_handled() {
     let b = base();
-    SceneFile::parse(&b, "base", &overrides()).unwrap().build().unwrap();
+    SceneFile::parse(&b, "base", &overrides())
+        .unwrap()
+        .build()
+        .unwrap();
     let lines: Vec<&str> = b.lines().collect();
     for k in 0..lines.len() {
         let mut del = lines.clone();
@@ -69,7 +72,11 @@ fn huge_requests_are_refused_by_a_bound() {
         let mut o = overrides();
         o.push(bad.into());
         let t = std::time::Instant::now();
-        let e = SceneFile::parse(&base(), "s", &o).unwrap().build().unwrap_err().to_string();
+        let e = SceneFile::parse(&base(), "s", &o)
+            .unwrap()
+            .build()
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("limits."), "{bad}: {e}");
         assert!(t.elapsed().as_secs_f64() < 1.0);
     }

@@ -138,7 +138,10 @@ fn check_atoms(atoms: &[Atom], lines: &[usize], lo: DVec3, hi: DVec3) -> Result<
             return Err(bad(k, "atom type 0: types start at 1".into()));
         }
         if !(a.diameter.is_finite() && a.diameter > 0.0) {
-            return Err(bad(k, format!("diameter = {} must be finite and > 0, m", a.diameter)));
+            return Err(bad(
+                k,
+                format!("diameter = {} must be finite and > 0, m", a.diameter),
+            ));
         }
         if !(a.density.is_finite() && a.density > 0.0) {
             return Err(bad(
@@ -168,7 +171,12 @@ fn check_atoms(atoms: &[Atom], lines: &[usize], lo: DVec3, hi: DVec3) -> Result<
 /// diameter each) and each class gets a cell grid as fine as its largest sphere, so a bed of
 /// 16 mm grains with 1.6 mm particles costs O(N), not O(N²) nor a coarse grid full of small
 /// particles: every atom is tested against the classes of its size and above, within ±1 cell.
-fn check_overlaps(atoms: &[Atom], lines: &[usize], lo: DVec3, hi: DVec3) -> Result<(), LammpsError> {
+fn check_overlaps(
+    atoms: &[Atom],
+    lines: &[usize],
+    lo: DVec3,
+    hi: DVec3,
+) -> Result<(), LammpsError> {
     use std::collections::HashMap;
     if atoms.is_empty() {
         return Ok(());
@@ -409,7 +417,9 @@ impl LammpsData {
                 "the header lacks one of the xlo xhi / ylo yhi / zlo zhi lines".into(),
             ));
         }
-        if let Some(axis) = (0..3).find(|&a| !(lo[a].is_finite() && hi[a].is_finite() && lo[a] < hi[a])) {
+        if let Some(axis) =
+            (0..3).find(|&a| !(lo[a].is_finite() && hi[a].is_finite() && lo[a] < hi[a]))
+        {
             let name = ["x", "y", "z"][axis];
             return Err(LammpsError::Invalid(format!(
                 "the box {name}lo {name}hi = {} {} must be finite with {name}lo < {name}hi",
@@ -451,7 +461,11 @@ impl LammpsData {
                     detail: format!("a second velocity (the first is on line {first})"),
                 });
             }
-            if let Some(c) = [v, w].iter().flat_map(|u| u.to_array()).find(|c| !c.is_finite()) {
+            if let Some(c) = [v, w]
+                .iter()
+                .flat_map(|u| u.to_array())
+                .find(|c| !c.is_finite())
+            {
                 return Err(LammpsError::Atom {
                     id,
                     line: ln,
@@ -673,6 +687,9 @@ Velocities\n\n1 0 0 -1 0 0 0\n2 0.5 0 -1 0 0 3\n3 0 0 0 0 0 0\n";
         );
         let outside = SMALL.replace("0.2253 0 0 0", "0.5");
         let e = LammpsData::parse(&outside).unwrap_err().to_string();
-        assert!(e.contains("atom 2") && e.contains("z = 0.5") && e.contains("outside"), "{e}");
+        assert!(
+            e.contains("atom 2") && e.contains("z = 0.5") && e.contains("outside"),
+            "{e}"
+        );
     }
 }

@@ -242,7 +242,10 @@ impl Scene {
             if let Some(gap) = b.gap.filter(|g| !g.is_finite()) {
                 return Err(invalid(format!("blobs[{k}].gap"), gap, "must be finite, m"));
             }
-            if let Some(c) = b.centre_xy.and_then(|c| c.into_iter().find(|v| !v.is_finite())) {
+            if let Some(c) = b
+                .centre_xy
+                .and_then(|c| c.into_iter().find(|v| !v.is_finite()))
+            {
                 return Err(invalid(
                     format!("blobs[{k}].centre_xy"),
                     c,
@@ -274,7 +277,10 @@ impl Scene {
             ("outputs.energy_interval", o.energy_interval),
             ("outputs.vtk_interval", o.vtk_interval),
             ("outputs.checkpoint_interval", o.checkpoint_interval),
-            ("outputs.checkpoint_wall_interval", o.checkpoint_wall_interval),
+            (
+                "outputs.checkpoint_wall_interval",
+                o.checkpoint_wall_interval,
+            ),
         ] {
             if !(v.is_finite() && v >= 0.0) {
                 return Err(invalid(key, v, "must be finite and >= 0, s (0 = off)"));
@@ -316,7 +322,11 @@ impl Scene {
                     });
                 }
                 if *frozen_type == 0 {
-                    return Err(invalid("bed.frozen_type", 0.0, "must be >= 1 (an atom type)"));
+                    return Err(invalid(
+                        "bed.frozen_type",
+                        0.0,
+                        "must be >= 1 (an atom type)",
+                    ));
                 }
             }
         }
@@ -369,7 +379,10 @@ impl Scene {
                 height_over_d,
                 lateral_over_d,
                 ..
-            } => Some(0.6 * height_over_d * lateral_over_d * lateral_over_d / (std::f64::consts::PI / 6.0)),
+            } => Some(
+                0.6 * height_over_d * lateral_over_d * lateral_over_d
+                    / (std::f64::consts::PI / 6.0),
+            ),
             BedSpec::File { .. } => None,
         }
     }
@@ -377,7 +390,8 @@ impl Scene {
     /// Each material, as the material table will check it.
     fn check_materials(&self) -> Result<(), SceneError> {
         let m = &self.bed_material;
-        m.validate().map_err(|e| SceneError::from(e).at("bed_material"))?;
+        m.validate()
+            .map_err(|e| SceneError::from(e).at("bed_material"))?;
         for (k, m) in self.particle_materials.iter().enumerate() {
             m.validate()
                 .map_err(|e| SceneError::from(e).at(format!("particle_materials[{k}]")))?;
@@ -565,7 +579,8 @@ impl Scene {
                 })
             }
             BedSpec::File { path, frozen_type } => {
-                let at_path = |e: crate::io::lammps::LammpsError| SceneError::from(e).at("bed.path");
+                let at_path =
+                    |e: crate::io::lammps::LammpsError| SceneError::from(e).at("bed.path");
                 let data = crate::io::lammps::LammpsData::read(path).map_err(at_path)?;
                 let sys = data
                     .to_system(*frozen_type, PairProps::smooth(self.contact.e_pg), rotation)
@@ -806,7 +821,11 @@ impl Scene {
     /// t_c/10 either way.
     fn time_step(&self, t_c: f64) -> Result<f64, SceneError> {
         let dt = self.dt.unwrap_or(t_c / self.dt_divisor);
-        let key = if self.dt.is_some() { "dt" } else { "dt_divisor" };
+        let key = if self.dt.is_some() {
+            "dt"
+        } else {
+            "dt_divisor"
+        };
         tamis_integrate::check_time_step(dt, t_c).map_err(|e| SceneError::from(e).at(key))?;
         Ok(dt)
     }
@@ -841,7 +860,9 @@ impl Scene {
             gravity: DVec3::new(0.0, 0.0, -self.gravity),
         };
         // The engine's own check, in case it asks more than the scene's checks above.
-        config.validate().map_err(|e| SceneError::from(e).at("dt"))?;
+        config
+            .validate()
+            .map_err(|e| SceneError::from(e).at("dt"))?;
         Ok(config)
     }
 

@@ -110,8 +110,8 @@ pub struct CheckReport {
     /// Memory estimate, bytes: [`FIXED_BYTES`] + [`BYTES_PER_PARTICLE`] × N +
     /// [`BYTES_PER_BED_SPHERE`] × bed spheres.
     pub memory_bytes: f64,
-    /// Wall-time estimate, s: [`NS_PER_PARTICLE_STEP`] × N × expected steps / threads' no
-    /// speed-up (one thread measured; soft engine only).
+    /// Wall-time estimate, s: [`NS_PER_PARTICLE_STEP`] × N × expected steps (measured on one
+    /// thread; soft engine only).
     pub wall_time: Option<f64>,
     /// How the estimates are made, for the reader of the report.
     pub basis: Vec<String>,
@@ -182,7 +182,11 @@ impl Scene {
             let o = &self.outputs;
             for (key, v, what) in [
                 ("outputs.energy_interval", o.energy_interval, "energy.csv"),
-                ("outputs.checkpoint_interval", o.checkpoint_interval, "checkpoints"),
+                (
+                    "outputs.checkpoint_interval",
+                    o.checkpoint_interval,
+                    "checkpoints",
+                ),
                 (
                     "outputs.checkpoint_wall_interval",
                     o.checkpoint_wall_interval,
@@ -285,7 +289,11 @@ impl Scene {
         let soft = self.engine == EngineKind::Soft;
         let classes: Vec<ContactClassReport> = [
             ("particle-grain", &b.choice.pg, true),
-            ("particle-particle", &b.choice.pp, self.effects.particle_contacts),
+            (
+                "particle-particle",
+                &b.choice.pp,
+                self.effects.particle_contacts,
+            ),
         ]
         .into_iter()
         .map(|(class, p, active)| ContactClassReport {
@@ -392,7 +400,12 @@ impl fmt::Display for CheckReport {
         writeln!(
             f,
             "box                 [{:.4}, {:.4}, {:.4}] - [{:.4}, {:.4}, {:.4}] m",
-            self.box_lo[0], self.box_lo[1], self.box_lo[2], self.box_hi[0], self.box_hi[1], self.box_hi[2]
+            self.box_lo[0],
+            self.box_lo[1],
+            self.box_lo[2],
+            self.box_hi[0],
+            self.box_hi[1],
+            self.box_hi[2]
         )?;
         for c in &self.contact_classes {
             writeln!(
@@ -407,7 +420,9 @@ impl fmt::Display for CheckReport {
             )?;
         }
         match (self.dt, self.dt_over_t_c) {
-            (Some(dt), Some(r)) => writeln!(f, "dt                  {dt:e} s = t_c/{:.1}", 1.0 / r)?,
+            (Some(dt), Some(r)) => {
+                writeln!(f, "dt                  {dt:e} s = t_c/{:.1}", 1.0 / r)?
+            }
             _ => writeln!(f, "dt                  none (event-driven)")?,
         }
         writeln!(f, "time cap            {} s", self.time_cap)?;

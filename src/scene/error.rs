@@ -132,7 +132,11 @@ pub(crate) fn invalid(what: impl Into<String>, value: f64, bound: impl Into<Stri
 }
 
 /// A [`SceneError::Conflict`] of `keys`.
-pub(crate) fn conflict(keys: &[&str], what: impl Into<String>, reason: impl Into<String>) -> SceneError {
+pub(crate) fn conflict(
+    keys: &[&str],
+    what: impl Into<String>,
+    reason: impl Into<String>,
+) -> SceneError {
     SceneError::Conflict {
         what: what.into(),
         reason: reason.into(),

@@ -106,8 +106,8 @@ pub struct SceneFileError {
     pub location: Location,
     /// The offending key path, if the error is about one.
     pub key_path: Option<String>,
-    /// What went wrong.
-    pub kind: SceneFileErrorKind,
+    /// What went wrong (boxed: the error travels in `Result`s).
+    pub kind: Box<SceneFileErrorKind>,
 }
 
 impl SceneFileError {
@@ -120,7 +120,7 @@ impl SceneFileError {
     }
 
     fn suffix(&self) -> &'static str {
-        match (&self.location, &self.kind, &self.key_path) {
+        match (&self.location, self.kind.as_ref(), &self.key_path) {
             (Location::Default, SceneFileErrorKind::Build(_), Some(_)) => {
                 " (the key is not in the file: this is its default value)"
             }
@@ -197,7 +197,7 @@ impl SceneFile {
             origin: origin.to_string(),
             location,
             key_path,
-            kind,
+            kind: Box::new(kind),
         };
         let spanned = DeTable::parse(text).map_err(|e| {
             let loc = e
@@ -227,21 +227,32 @@ impl SceneFile {
                 index: i,
                 text: o.clone(),
             };
-            let (key, value) = apply_override(&mut user, o)
-                .map_err(|reason| err(loc.clone(), None, SceneFileErrorKind::Override { reason }))?;
+            let (key, value) = apply_override(&mut user, o).map_err(|reason| {
+                err(loc.clone(), None, SceneFileErrorKind::Override { reason })
+            })?;
             let _ = value;
             locations.insert(key, loc);
         }
         let docs = key_docs();
-        check_keys(&user, &docs, &locations).map_err(|(key, loc, kind)| err(loc, Some(key), kind))?;
+        check_keys(&user, &docs, &locations).map_err(|e| {
+            let (key, loc, kind) = *e;
+            err(loc, Some(key), kind)
+        })?;
         let merged = merge_with_defaults(user).map_err(|(key, reason)| {
             let loc = locations.get(&key).cloned().unwrap_or(Location::Default);
-            err(loc, Some(key), SceneFileErrorKind::Missing { key: String::new(), reason })
+            err(
+                loc,
+                Some(key),
+                SceneFileErrorKind::Missing {
+                    key: String::new(),
+                    reason,
+                },
+            )
         });
         let merged = match merged {
             Ok(m) => m,
             Err(mut e) => {
-                if let SceneFileErrorKind::Missing { key, .. } = &mut e.kind {
+                if let SceneFileErrorKind::Missing { key, .. } = e.kind.as_mut() {
                     *key = e.key_path.clone().unwrap_or_default();
                 }
                 return Err(e);
@@ -325,7 +336,7 @@ fn locate(err: SceneError, origin: &str, locations: &BTreeMap<String, Location>)
         origin: origin.to_string(),
         location,
         key_path: key,
-        kind: SceneFileErrorKind::Build(err),
+        kind: Box::new(SceneFileErrorKind::Build(err)),
     }
 }
 
@@ -496,7 +507,7 @@ fn check_keys(
     user: &Table,
     docs: &[KeyDoc],
     locations: &BTreeMap<String, Location>,
-) -> Result<(), KeyError> {
+) -> Result<(), Box<KeyError>> {
     let bed_kind = user
         .get("bed")
         .and_then(|b| b.get("kind"))
@@ -513,7 +524,7 @@ fn check_keys(
     };
     errors.sort_by_key(|(_, l, _)| order(l));
     match errors.into_iter().next() {
-        Some(e) => Err(e),
+        Some(e) => Err(Box::new(e)),
         None => Ok(()),
     }
 }
@@ -743,7 +754,9 @@ fn find_span(
     for (k, v) in table {
         let path = join(prefix, k.get_ref());
         let vs = v.span();
-        let inside = |s: &std::ops::Range<usize>| s.start <= span.start && span.end <= s.end.max(s.start + 1);
+        let inside = |s: &std::ops::Range<usize>| {
+            s.start <= span.start && span.end <= s.end.max(s.start + 1)
+        };
         match v.get_ref() {
             DeValue::Table(t) => {
                 if inside(&k.span()) || inside(&vs) {

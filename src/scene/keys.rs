@@ -174,7 +174,10 @@ pub fn key_docs() -> Vec<KeyDoc> {
             "threads",
             "force-loop threads, >= 1 (results do not depend on it; more than the cores only costs)",
         ),
-        k("bed.kind", "\"powell\" (generated, §3.3) or \"file\" (a data file)"),
+        k(
+            "bed.kind",
+            "\"powell\" (generated, §3.3) or \"file\" (a data file)",
+        ),
         bed(
             "powell",
             "bed.diameter",
@@ -408,11 +411,7 @@ pub fn key_docs() -> Vec<KeyDoc> {
 
 /// The keys directly under table `prefix` (normalised, `""` = top level) for a bed of
 /// `bed_kind`: (name, is_table, is_array_of_tables).
-pub(crate) fn children(
-    docs: &[KeyDoc],
-    prefix: &str,
-    bed_kind: &str,
-) -> Vec<(String, bool, bool)> {
+pub(crate) fn children(docs: &[KeyDoc], prefix: &str, bed_kind: &str) -> Vec<(String, bool, bool)> {
     let mut out: Vec<(String, bool, bool)> = Vec::new();
     for d in docs {
         if d.bed_kind.is_some_and(|k| k != bed_kind) {
@@ -477,7 +476,11 @@ fn write_keys(out: &mut String, docs: &[KeyDoc], section: &str, table: &Table, b
         if d.bed_kind.is_some_and(|k| k != bed_kind) {
             comment(
                 out,
-                &format!("{key}: with kind = \"{}\" only: {}", d.bed_kind.unwrap_or(""), d.doc),
+                &format!(
+                    "{key}: with kind = \"{}\" only: {}",
+                    d.bed_kind.unwrap_or(""),
+                    d.doc
+                ),
             );
             continue;
         }
@@ -526,7 +529,11 @@ pub(crate) fn render(scene: &Scene) -> Result<String, SceneError> {
                 .and_then(Value::as_array)
                 .is_some_and(|a| a.is_empty())
         {
-            line(&mut out, &format!("{name} = []"), section_doc(s).unwrap_or(""));
+            line(
+                &mut out,
+                &format!("{name} = []"),
+                section_doc(s).unwrap_or(""),
+            );
         }
     }
     for s in sections.iter().filter(|s| !s.is_empty()) {

@@ -24,7 +24,10 @@ use tamis_event::{EventConfig, RootMethod, TcPairRule};
 use tamis_integrate::Scheme;
 use tamis_soft::{NormalChoice, RunChoice, SoftConfig, TangentialChoice};
 
-pub use check::{CheckReport, ContactClassReport, estimates};
+pub use check::{
+    BYTES_PER_BED_SPHERE, BYTES_PER_PARTICLE, CheckReport, ContactClassReport, FIXED_BYTES,
+    NS_PER_PARTICLE_STEP, TYPICAL_VELOCITY_OVER_SQRT_GD, estimates,
+};
 pub use error::SceneError;
 pub use file::{Location, SceneFile, SceneFileError, SceneFileErrorKind};
 pub use keys::{KeyDoc, key_docs};
