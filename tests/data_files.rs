@@ -14,6 +14,7 @@ Velocities\n\n1 0 0 -1 0 0 0\n2 0.5 0 -1 0 0 3\n3 0 0 0 0 0 0\n";
 fn fails(text: &str, want: &[&str]) -> LammpsError {
     let e = LammpsData::parse(text).expect_err(text);
     let msg = e.to_string();
+    eprintln!("→ {msg}");
     for w in want {
         assert!(msg.contains(w), "{msg:?} lacks {w:?}");
     }

@@ -37,6 +37,8 @@ fn fails(text: &str, overrides: &[&str], want: &[&str]) -> SceneFileError {
         Err(e) => e,
     };
     let msg = e.to_string();
+    // The `input → message` list of docs/cli.md: `cargo test --test scene_file -- --nocapture`.
+    eprintln!("{text:?} {overrides:?} → {msg}");
     for w in want {
         assert!(
             msg.contains(w),
@@ -113,7 +115,10 @@ fn unknown_keys_are_located_with_a_suggestion() {
     fails(
         "[[blobs]]\ncount = 5\ncolour = 1\n",
         &[],
-        &["3:1: unknown key `blobs[0].colour`"],
+        &[
+            "3:1: unknown key `blobs[0].colour`",
+            "valid keys in [[blobs]]: count",
+        ],
     );
     fails(
         "[contact.conventions]\nlever = \"radius\"\n",
@@ -290,7 +295,10 @@ fn build_errors_are_located_at_their_key() {
         ),
         (
             "[bed]\nheight_over_d = 1e9\n",
-            &["bed.height_over_d", "limits.max_bed_spheres"],
+            &[
+                "2:17: bed.height_over_d = 1000000000 is invalid",
+                "limits.max_bed_spheres",
+            ],
         ),
         (
             "dt_divisor = 5\n",
@@ -324,11 +332,14 @@ fn build_errors_are_located_at_their_key() {
         ),
         (
             "[[blobs]]\n[[blobs]]\n",
-            &["blob_separation", "required with two blobs"],
+            &[
+                "scene.toml:2:1: two blobs without blob_separation",
+                "give blob_separation",
+            ],
         ),
         (
             "blobs = []\n",
-            &["blobs = 0 is invalid", "at least one blob"],
+            &["1:9: blobs = [] with a Powell bed", "[[blobs]]"],
         ),
         (
             "[contact]\nk_npp = -5e5\n",

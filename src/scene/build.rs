@@ -261,10 +261,19 @@ impl Scene {
             }
         }
         if self.blobs.len() == 2 && self.blob_separation.is_none() {
-            return Err(invalid(
-                "blob_separation",
-                f64::NAN,
-                "required with two blobs: the face-to-face gap l_sep along x, m",
+            return Err(conflict(
+                &["blob_separation", "blobs[1]"],
+                "two blobs without blob_separation",
+                "give blob_separation = l_sep, the face-to-face gap between the blobs along x, m \
+                 (Lominé 2007 ch. 5)",
+            ));
+        }
+        if self.blobs.is_empty() && matches!(self.bed, BedSpec::Powell { .. }) {
+            return Err(conflict(
+                &["blobs", "bed.kind"],
+                "blobs = [] with a Powell bed",
+                "a generated bed has no particles of its own: give a [[blobs]] section (only a \
+                 data-file bed can supply the particles)",
             ));
         }
         Ok(())
@@ -356,14 +365,20 @@ impl Scene {
         }
         if let Some(est) = self.estimated_bed_spheres()
             && est > l.max_bed_spheres as f64
+            && let BedSpec::Powell {
+                height_over_d,
+                lateral_over_d,
+                ..
+            } = &self.bed
         {
             return Err(invalid(
                 "bed.height_over_d",
-                est,
+                *height_over_d,
                 format!(
-                    "the bed would hold about {est:.3e} spheres (0.6 × H × L² / (π D³/6)), more \
-                     than limits.max_bed_spheres = {}; shrink bed.height_over_d or \
-                     bed.lateral_over_d, or raise limits.max_bed_spheres",
+                    "with bed.lateral_over_d = {lateral_over_d} the bed would hold about \
+                     {est:.3e} spheres (0.6 H L² / (π D³/6)), more than limits.max_bed_spheres \
+                     = {}; shrink bed.height_over_d or bed.lateral_over_d, or raise \
+                     limits.max_bed_spheres",
                     l.max_bed_spheres
                 ),
             ));

@@ -54,7 +54,11 @@ pub enum SceneFileErrorKind {
     #[error(
         "unknown key `{key}`{}; valid keys{}: {}",
         suggestion.as_ref().map(|s| format!("; did you mean `{s}`?")).unwrap_or_default(),
-        if section.is_empty() { " at the top level".to_string() } else { format!(" in [{section}]") },
+        match section.strip_suffix("[]") {
+            _ if section.is_empty() => " at the top level".to_string(),
+            Some(array) => format!(" in [[{array}]]"),
+            None => format!(" in [{section}]"),
+        },
         valid.join(", ")
     )]
     UnknownKey {
