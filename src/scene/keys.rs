@@ -495,6 +495,23 @@ fn write_keys(out: &mut String, docs: &[KeyDoc], section: &str, table: &Table, b
             (None, None) => comment(out, &format!("{key}: (not set) {}", d.doc)),
         }
     }
+    // A value the table holds but no entry documents is still written, so the file keeps
+    // every value of the scene (the tests require an entry for each key).
+    for (key, v) in table {
+        let sub = if section.is_empty() {
+            key.to_string()
+        } else {
+            format!("{section}.{key}")
+        };
+        let documented = docs.iter().any(|d| {
+            (section_of(d.path) == section && leaf_of(d.path) == key)
+                || d.path.starts_with(&format!("{sub}."))
+                || d.path.starts_with(&format!("{sub}[]"))
+        });
+        if !documented && !v.is_table() {
+            line(out, &format!("{key} = {v}"), "(no documentation entry)");
+        }
+    }
 }
 
 /// The scene as a commented TOML file with every key (see [`Scene::to_toml_resolved`]).
