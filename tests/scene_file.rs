@@ -496,6 +496,7 @@ fn the_check_report_resolves_and_estimates() {
     assert!(json.get("expected_steps").is_some());
     // The default scene's estimate reproduces its calibration run: ~27 million steps, ~465 s.
     let r = Scene::thesis_default().check().unwrap();
+    eprintln!("{r}");
     let steps = r.expected_steps.unwrap() as f64;
     assert!((steps / 27_077_057.0 - 1.0).abs() < 0.1, "{steps}");
     assert!(
@@ -510,6 +511,7 @@ fn the_check_report_resolves_and_estimates() {
 #[test]
 fn the_default_toml_documents_every_key_and_parses_back() {
     let t = Scene::default_toml();
+    eprintln!("{t}");
     assert_eq!(Scene::from_toml(&t).unwrap(), Scene::thesis_default());
     assert!(t.contains("e_pg = 0.84"), "{t}");
     assert!(t.contains("# dt = 1e-7"), "{t}");
