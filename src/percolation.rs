@@ -123,29 +123,34 @@ pub struct Summary {
     pub d_par_m2_s: Option<f64>,
     /// Exits that fell outside the 20 × 20 receptacle grid.
     pub receptacle_outside: usize,
-    /// Time steps taken.
-    pub steps: u64,
-    /// Time step, s.
-    pub dt_s: f64,
+    /// Time steps taken (soft engine; `None` for the event engine, which has none).
+    pub steps: Option<u64>,
+    /// Time step, s (soft engine; `None` for the event engine).
+    pub dt_s: Option<f64>,
+    /// Events processed (event engine; `None` for the soft engine).
+    pub events: Option<u64>,
     /// Simulated time, s.
     pub simulated_s: f64,
-    /// Largest overlap as a fraction of d.
-    pub max_overlap_over_d: f64,
-    /// Verlet-list rebuilds.
-    pub rebuilds: u64,
+    /// Largest overlap as a fraction of d (soft engine).
+    pub max_overlap_over_d: Option<f64>,
+    /// Verlet-list rebuilds (soft engine).
+    pub rebuilds: Option<u64>,
     /// Wall time of the run (stepping only), s.
     pub wall_s: f64,
-    /// Wall nanoseconds per particle-step.
-    pub ns_per_particle_step: f64,
+    /// Wall nanoseconds per particle-step (soft engine).
+    pub ns_per_particle_step: Option<f64>,
+    /// Wall nanoseconds per processed event (event engine).
+    pub ns_per_event: Option<f64>,
     /// Wall ns per particle-step by phase: predict, lists (search update + re-filing), forces,
-    /// correct, observe.
-    pub phase_ns: [f64; 5],
-    /// Σ over steps of touching particle–grain contacts per particle-step.
-    pub pg_contacts_per_particle_step: f64,
-    /// Σ over steps of touching particle–particle contacts (both sides) per particle-step.
-    pub pp_contacts_per_particle_step: f64,
-    /// Listed candidates per particle-step.
-    pub candidates_per_particle_step: f64,
+    /// correct, observe (soft engine).
+    pub phase_ns: Option<[f64; 5]>,
+    /// Σ over steps of touching particle–grain contacts per particle-step (soft engine).
+    pub pg_contacts_per_particle_step: Option<f64>,
+    /// Σ over steps of touching particle–particle contacts (both sides) per particle-step
+    /// (soft engine).
+    pub pp_contacts_per_particle_step: Option<f64>,
+    /// Listed candidates per particle-step (soft engine).
+    pub candidates_per_particle_step: Option<f64>,
     /// Notes from the analysis (estimators that could not be computed, and why).
     pub notes: Vec<String>,
 }
@@ -158,8 +163,7 @@ pub fn analyse(
     obs: &Observations,
     inside: usize,
     stop: String,
-    stats: &RunStats,
-    dt: f64,
+    work: Work<'_>,
     simulated: f64,
 ) -> Summary {
     use tamis_analysis::{dispersion, transit};
@@ -200,7 +204,7 @@ pub fn analyse(
     };
     let c = built.receptacle_centre;
     let (_, outside) = obs.receptacle_grid(c[0], c[1], 0.01, 20);
-    Summary {
+    let mut out = Summary {
         engine: engine.into(),
         released: obs.released,
         exited: obs.exits.len(),
@@ -214,29 +218,78 @@ pub fn analyse(
         d_perp_m2_s: dp,
         d_par_m2_s: dz,
         receptacle_outside: outside,
-        steps: stats.steps,
-        dt_s: dt,
         simulated_s: simulated,
-        max_overlap_over_d: stats.max_overlap_ratio,
-        rebuilds: stats.rebuilds,
-        wall_s: stats.wall(),
-        ns_per_particle_step: stats.ns_per_particle_step(),
-        phase_ns: {
-            let k = 1e9 / (stats.particle_steps.max(1) as f64);
-            [
-                stats.t_predict * k,
-                stats.t_lists * k,
-                stats.t_forces * k,
-                stats.t_correct * k,
-                stats.t_observe * k,
-            ]
-        },
-        pg_contacts_per_particle_step: stats.pg_contacts as f64
-            / stats.particle_steps.max(1) as f64,
-        pp_contacts_per_particle_step: stats.pp_contacts as f64
-            / stats.particle_steps.max(1) as f64,
-        candidates_per_particle_step: stats.candidates as f64 / stats.particle_steps.max(1) as f64,
+        wall_s: work.wall_s(),
         notes,
+        steps: None,
+        dt_s: None,
+        events: None,
+        max_overlap_over_d: None,
+        rebuilds: None,
+        ns_per_particle_step: None,
+        ns_per_event: None,
+        phase_ns: None,
+        pg_contacts_per_particle_step: None,
+        pp_contacts_per_particle_step: None,
+        candidates_per_particle_step: None,
+    };
+    match work {
+        Work::Steps { stats, dt } => {
+            let per = 1.0 / (stats.particle_steps.max(1) as f64);
+            out.steps = Some(stats.steps);
+            out.dt_s = Some(dt);
+            out.max_overlap_over_d = Some(stats.max_overlap_ratio);
+            out.rebuilds = Some(stats.rebuilds);
+            out.ns_per_particle_step = Some(stats.ns_per_particle_step());
+            out.phase_ns = Some(
+                [
+                    stats.t_predict,
+                    stats.t_lists,
+                    stats.t_forces,
+                    stats.t_correct,
+                    stats.t_observe,
+                ]
+                .map(|t| t * 1e9 * per),
+            );
+            out.pg_contacts_per_particle_step = Some(stats.pg_contacts as f64 * per);
+            out.pp_contacts_per_particle_step = Some(stats.pp_contacts as f64 * per);
+            out.candidates_per_particle_step = Some(stats.candidates as f64 * per);
+        }
+        Work::Events { events, wall_s } => {
+            out.events = Some(events);
+            out.ns_per_event = Some(wall_s * 1e9 / events.max(1) as f64);
+        }
+    }
+    out
+}
+
+/// What a run cost, by engine: the soft engine's counters and time step, or the event engine's
+/// event count.
+#[derive(Debug, Clone, Copy)]
+pub enum Work<'a> {
+    /// A soft-engine run.
+    Steps {
+        /// Its counters and timings.
+        stats: &'a RunStats,
+        /// Its time step, s.
+        dt: f64,
+    },
+    /// An event-engine run.
+    Events {
+        /// Events processed.
+        events: u64,
+        /// Wall time, s.
+        wall_s: f64,
+    },
+}
+
+impl Work<'_> {
+    /// Wall time of the run (stepping only), s.
+    pub fn wall_s(&self) -> f64 {
+        match self {
+            Work::Steps { stats, .. } => stats.wall(),
+            Work::Events { wall_s, .. } => *wall_s,
+        }
     }
 }
 
@@ -315,8 +368,10 @@ fn summarise_soft(built: &BuiltScene, out: SoftOutcome) -> (SoftOutcome, Summary
         &out.observations,
         inside,
         format!("{:?}", out.stop),
-        &out.stats,
-        built.config.dt,
+        Work::Steps {
+            stats: &out.stats,
+            dt: built.config.dt,
+        },
         out.system.time,
     );
     (out, s)
@@ -349,8 +404,7 @@ pub fn event_engine(built: &BuiltScene) -> Result<EventEngine, EventError> {
 }
 
 /// Runs a built scene with the event-driven engine ([`event_engine`]) to its stop rule and
-/// summarises it. `steps` counts processed events and `ns_per_particle_step` is wall time per
-/// event.
+/// summarises it; its cost is in `events` and `ns_per_event` (it has no time steps).
 ///
 /// # Errors
 /// [`EventError`] from the engine (a stall, the event budget, an initial overlap…).
@@ -367,20 +421,16 @@ pub fn run_event_with<O: Observer + ?Sized>(
     obs: &mut O,
 ) -> Result<(EventOutcome, Summary), EventError> {
     let out = event_engine(built)?.run_with(obs)?;
-    let stats = RunStats {
-        steps: out.events,
-        particle_steps: out.events,
-        t_forces: out.wall_s,
-        ..RunStats::default()
-    };
     let summary = analyse(
         "event",
         built,
         &out.observations,
         out.still_inside,
         format!("{:?}", out.stop),
-        &stats,
-        0.0,
+        Work::Events {
+            events: out.events,
+            wall_s: out.wall_s,
+        },
         out.sim_time,
     );
     Ok((out, summary))

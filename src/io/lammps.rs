@@ -554,17 +554,25 @@ impl LammpsData {
         Ok(System::new(domain, materials, bed, particles)?)
     }
 
-    /// Builds a data file from a [`System`]: mobile particles get type `material + 1`, bed
-    /// grains type `frozen_type`; bed ids follow the particles' largest id.
+    /// Builds a data file from a [`System`]: mobile particles get type `material + 1` (or, where
+    /// that is `frozen_type`, the first type above every material's), bed grains type
+    /// `frozen_type`; bed ids follow the particles' largest id.
     pub fn from_system(system: &System, frozen_type: u32) -> Self {
         let p = &system.particles;
         let mut atoms = Vec::with_capacity(p.len() + system.bed.len());
+        // A particle material whose type would be the frozen one (a scene's table puts the bed
+        // material first, so its particles' material 1 is type 2) takes the next free type.
+        let spare = system.materials.len() as u32 + 1;
         for i in 0..p.len() {
             let r = p.radius[i];
             let volume = 4.0 / 3.0 * std::f64::consts::PI * r * r * r;
+            let kind = match p.material[i] as u32 + 1 {
+                k if k == frozen_type => spare.max(frozen_type + 1),
+                k => k,
+            };
             atoms.push(Atom {
                 id: p.id[i],
-                kind: p.material[i] as u32 + 1,
+                kind,
                 diameter: 2.0 * r,
                 density: p.mass[i] / volume,
                 pos: p.pos[i],

@@ -838,16 +838,17 @@ the fixed cost of binary, bed and tables cancels):\n\n| cfg |",
             };
             let s = &c.summary;
             let _ = write!(md, "| {} | {} | {} |", row.cfg, row.n, c.threads);
-            for p in s.phase_ns {
+            // A soft run always has them; an event run (never timed here) would print NaN.
+            for p in s.phase_ns.unwrap_or([f64::NAN; 5]) {
                 let _ = write!(md, " {p:.1} |");
             }
             let _ = writeln!(
                 md,
                 " {:.2} | {:.4} | {:.4} | {} | {:.3} |",
-                s.candidates_per_particle_step,
-                s.pg_contacts_per_particle_step,
-                s.pp_contacts_per_particle_step,
-                s.rebuilds,
+                s.candidates_per_particle_step.unwrap_or(f64::NAN),
+                s.pg_contacts_per_particle_step.unwrap_or(f64::NAN),
+                s.pp_contacts_per_particle_step.unwrap_or(f64::NAN),
+                s.rebuilds.unwrap_or(0),
                 c.build_s
             );
         }

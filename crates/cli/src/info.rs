@@ -132,9 +132,13 @@ impl RunInfo {
     }
 
     /// Distance from the first-passage plane H_init down to the exit plane: the depth x of
-    /// the transit net of t_init (§4.3) in the ADE laws (1.27)–(1.28). `None` without H_init.
+    /// the transit net of t_init (§4.3) in the ADE laws (1.27)–(1.28). `None` without H_init,
+    /// or when a bed shallower than 2 D puts H_init at or below the exit plane (no particle
+    /// then crosses it).
     pub fn transit_depth(&self) -> Option<f64> {
-        self.h_init_m.map(|h| h - self.exit_floor_z_m)
+        self.h_init_m
+            .map(|h| h - self.exit_floor_z_m)
+            .filter(|x| *x > 0.0)
     }
 
     /// Checks every field's domain; `path` names the file in the error.
@@ -171,13 +175,6 @@ impl RunInfo {
         finite("exit_floor_z_m", self.exit_floor_z_m)?;
         if let Some(h) = self.h_init_m {
             finite("h_init_m", h)?;
-            if h <= self.exit_floor_z_m {
-                return Err(bad(
-                    "h_init_m",
-                    h.to_string(),
-                    "above exit_floor_z_m (particles pass H_init before they exit)",
-                ));
-            }
         }
         for l in self.box_m {
             positive("box_m", l)?;
@@ -248,13 +245,6 @@ mod tests {
                     ..info()
                 },
                 "receptacle_cells",
-            ),
-            (
-                RunInfo {
-                    h_init_m: Some(0.0),
-                    ..info()
-                },
-                "h_init_m",
             ),
             (
                 RunInfo {

@@ -122,6 +122,7 @@ fn energy(k: usize) -> EnergyRow {
         elastic_tangential: 1e-12 * k as f64,
         dissipated_normal: TRICKY[(k + 5) % 8].abs(),
         dissipated_tangential: 0.5 * k as f64,
+        exited: TRICKY[(k + 6) % 8].abs(),
     }
 }
 
@@ -261,6 +262,7 @@ fn csv_rows_read_back_bit_for_bit() {
             "elastic_tangential_j",
             "dissipated_normal_j",
             "dissipated_tangential_j",
+            "exited_j",
             "total_j"
         ]
     );
@@ -275,6 +277,7 @@ fn csv_rows_read_back_bit_for_bit() {
                 e.elastic_tangential,
                 e.dissipated_normal,
                 e.dissipated_tangential,
+                e.exited,
                 e.total(),
             ]
         })

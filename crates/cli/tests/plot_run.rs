@@ -149,14 +149,15 @@ fn write_run(dir: &Path, law: &Law) {
     );
     std::fs::write(dir.join("moments.csv"), moments).unwrap();
     let mut energy = String::from(
-        "t_s,kinetic_j,potential_j,elastic_normal_j,elastic_tangential_j,dissipated_normal_j,dissipated_tangential_j,total_j\n",
+        "t_s,kinetic_j,potential_j,elastic_normal_j,elastic_tangential_j,dissipated_normal_j,dissipated_tangential_j,exited_j,total_j\n",
     );
     for k in 0..50 {
         let t = 0.1 * k as f64;
-        let (kin, pot) = (1e-3 * t, 1e-2 - 2e-3 * t);
+        let (kin, pot) = (1e-3 * t, 1e-2 - 2.1e-3 * t);
         let (en, et, dn, dt) = (1e-6, 5e-7, 6e-4 * t, 4e-4 * t);
-        let total = kin + pot + en + et + dn + dt;
-        writeln!(energy, "{t},{kin},{pot},{en},{et},{dn},{dt},{total}").unwrap();
+        let ex = 1e-4 * t;
+        let total = kin + pot + en + et + dn + dt + ex;
+        writeln!(energy, "{t},{kin},{pot},{en},{et},{dn},{dt},{ex},{total}").unwrap();
     }
     std::fs::write(dir.join("energy.csv"), energy).unwrap();
 }

@@ -13,7 +13,7 @@ use super::{Num, OutputError};
 /// File name.
 pub const ENERGY: &str = "energy.csv";
 /// Header: time (s), then energies in J.
-pub const ENERGY_HEADER: &str = "t_s,kinetic_j,potential_j,elastic_normal_j,elastic_tangential_j,dissipated_normal_j,dissipated_tangential_j,total_j";
+pub const ENERGY_HEADER: &str = "t_s,kinetic_j,potential_j,elastic_normal_j,elastic_tangential_j,dissipated_normal_j,dissipated_tangential_j,exited_j,total_j";
 
 /// One row of `energy.csv` (a plain copy of the engine's energy diagnostic, so this module does
 /// not depend on its exact type). Energies in J.
@@ -33,12 +33,15 @@ pub struct EnergyRow {
     pub dissipated_normal: f64,
     /// Energy dissipated so far in tangential contacts: friction and damping (cumulative), J.
     pub dissipated_tangential: f64,
+    /// Kinetic + potential energy carried out of the box by the particles exited so far
+    /// (cumulative), J.
+    pub exited: f64,
 }
 
 impl EnergyRow {
-    /// The balance: kinetic + potential + stored elastic + dissipated, J. What enters the
-    /// system only through the particles that leave it, so it is constant between exits when
-    /// every loss is counted (the check of the contact laws' energy accounting).
+    /// The balance: kinetic + potential + stored elastic + dissipated + carried out by exits,
+    /// J: constant when every loss is counted, up to the integrator's error (the check of the
+    /// contact laws' energy accounting).
     pub fn total(&self) -> f64 {
         self.kinetic
             + self.potential
@@ -46,6 +49,7 @@ impl EnergyRow {
             + self.elastic_tangential
             + self.dissipated_normal
             + self.dissipated_tangential
+            + self.exited
     }
 }
 
@@ -102,7 +106,7 @@ impl EnergyWriter {
         self.stream.row(|l| {
             write!(
                 l,
-                "{},{},{},{},{},{},{},{}",
+                "{},{},{},{},{},{},{},{},{}",
                 Num(r.time),
                 Num(r.kinetic),
                 Num(r.potential),
@@ -110,6 +114,7 @@ impl EnergyWriter {
                 Num(r.elastic_tangential),
                 Num(r.dissipated_normal),
                 Num(r.dissipated_tangential),
+                Num(r.exited),
                 Num(r.total())
             )
         })?;

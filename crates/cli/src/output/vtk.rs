@@ -289,6 +289,58 @@ impl SnapshotWriter {
     }
 }
 
+/// Writes the atoms of a LAMMPS/LIGGGHTS data file to `path` as one `.vtu` (`tamis convert`):
+/// centres with `id`, `type`, `frozen` (1 for the bed's atom type), `radius`, `diameter`
+/// and `velocity`.
+///
+/// # Errors
+/// [`OutputError::Vtk`] or [`OutputError::Io`] naming the file.
+pub fn write_atoms(
+    path: &Path,
+    atoms: &[tamis::io::lammps::Atom],
+    frozen_type: u32,
+) -> Result<(), OutputError> {
+    let pos: Vec<DVec3> = atoms.iter().map(|a| a.pos).collect();
+    let vel: Vec<DVec3> = atoms.iter().map(|a| a.vel).collect();
+    let point = vec![
+        Attribute::DataArray(generic(
+            "id",
+            IOBuffer::U32(atoms.iter().map(|a| a.id).collect()),
+        )),
+        Attribute::DataArray(generic(
+            "type",
+            IOBuffer::U32(atoms.iter().map(|a| a.kind).collect()),
+        )),
+        Attribute::DataArray(generic(
+            "frozen",
+            IOBuffer::U32(
+                atoms
+                    .iter()
+                    .map(|a| u32::from(a.kind == frozen_type))
+                    .collect(),
+            ),
+        )),
+        Attribute::DataArray(generic(
+            "radius",
+            IOBuffer::F64(atoms.iter().map(|a| 0.5 * a.diameter).collect()),
+        )),
+        Attribute::DataArray(DataArray {
+            name: "diameter".into(),
+            elem: ElementType::Scalars {
+                num_comp: 1,
+                lookup_table: None,
+            },
+            data: IOBuffer::F64(atoms.iter().map(|a| a.diameter).collect()),
+        }),
+        Attribute::DataArray(DataArray {
+            name: "velocity".into(),
+            elem: ElementType::Vectors,
+            data: IOBuffer::F64(flatten(&vel)),
+        }),
+    ];
+    write_vtu(path, &pos, point)
+}
+
 /// Writes `bed` to `path` as a `.vtu` (what [`SnapshotWriter::write_bed`] writes).
 ///
 /// # Errors

@@ -8,38 +8,14 @@ use tamis_core::{DVec3, ExitRecord, MomentSample, Observations, PassageRecord, T
 use super::PlotError;
 use crate::info::RunInfo;
 
-/// One row per exit through the exit plane: particle id, exit time since release, exit
-/// position (unwrapped).
-pub const EXITS_CSV: &str = "exits.csv";
-/// Header of [`EXITS_CSV`].
-pub const EXITS_HEADER: &[&str] = &["id", "t_s", "x_m", "y_m"];
-/// One row per first passage through H_init = bed top − 2 D (thesis §4.2.2).
-pub const PASSAGES_CSV: &str = "passages.csv";
-/// Header of [`PASSAGES_CSV`].
-pub const PASSAGES_HEADER: &[&str] = &["id", "t_s"];
-/// One row per trapped particle: where it rests and since when.
-pub const TRAPPED_CSV: &str = "trapped.csv";
-/// Header of [`TRAPPED_CSV`].
-pub const TRAPPED_HEADER: &[&str] = &["id", "x_m", "y_m", "z_m", "since_s"];
-/// Moment samples (4.3)–(4.4) of the particles still inside.
-pub const MOMENTS_CSV: &str = "moments.csv";
-/// Header of [`MOMENTS_CSV`].
-pub const MOMENTS_HEADER: &[&str] = &[
-    "t_s", "inside", "mean_x_m", "mean_y_m", "mean_z_m", "var_z_m2", "var_r_m2",
-];
-/// The energy budget of a soft run (optional).
-pub const ENERGY_CSV: &str = "energy.csv";
-/// Header of [`ENERGY_CSV`]: time, then the terms, then their sum.
-pub const ENERGY_HEADER: &[&str] = &[
-    "t_s",
-    "kinetic_j",
-    "potential_j",
-    "elastic_normal_j",
-    "elastic_tangential_j",
-    "dissipated_normal_j",
-    "dissipated_tangential_j",
-    "total_j",
-];
+// The file names and headers are the writers' (`crate::output`), so the two sides cannot
+// drift apart.
+pub use crate::output::energy::{ENERGY as ENERGY_CSV, ENERGY_HEADER};
+pub use crate::output::moments::{MOMENTS as MOMENTS_CSV, MOMENTS_HEADER};
+pub use crate::output::records::{
+    EXITS as EXITS_CSV, EXITS_HEADER, PASSAGES as PASSAGES_CSV, PASSAGES_HEADER,
+    TRAPPED as TRAPPED_CSV, TRAPPED_HEADER,
+};
 
 /// The energy budget against time, one column per term of [`ENERGY_HEADER`].
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -76,7 +52,7 @@ impl RunData {
         let info = RunInfo::read(dir)?;
         let mut obs = Observations::new(info.released);
         let mut absent = Vec::new();
-        let mut table = |name: &'static str, header: &'static [&'static str]| {
+        let mut table = |name: &'static str, header: &'static str| {
             let t = Table::read(&dir.join(name), header)?;
             if t.is_none() {
                 absent.push(name);
@@ -124,14 +100,13 @@ impl RunData {
             })?;
         }
         // energy.csv is optional by design (soft engine only), so not listed as absent.
+        let names: Vec<&'static str> = ENERGY_HEADER.split(',').collect();
         let energy = Table::read(&dir.join(ENERGY_CSV), ENERGY_HEADER)?.map(|t| {
             let col = |k: usize| t.rows.iter().map(|r| r.values[k]).collect::<Vec<f64>>();
             Energy {
                 t: col(0),
-                terms: (1..ENERGY_HEADER.len() - 1)
-                    .map(|k| (ENERGY_HEADER[k], col(k)))
-                    .collect(),
-                total: col(ENERGY_HEADER.len() - 1),
+                terms: (1..names.len() - 1).map(|k| (names[k], col(k))).collect(),
+                total: col(names.len() - 1),
             }
         });
         Ok(Self {
@@ -159,7 +134,8 @@ struct Table {
 impl Table {
     /// Reads `path` if it exists (`None` if it does not), checking the header and that every
     /// row has one finite number per column.
-    fn read(path: &Path, header: &'static [&'static str]) -> Result<Option<Self>, PlotError> {
+    fn read(path: &Path, header_line: &'static str) -> Result<Option<Self>, PlotError> {
+        let header: Vec<&'static str> = header_line.split(',').collect();
         let file = match std::fs::File::open(path) {
             Ok(f) => f,
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
@@ -187,10 +163,10 @@ impl Table {
             .map(str::trim)
             .collect::<Vec<_>>()
             .join(",");
-        if found != header.join(",") {
+        if found != header_line {
             return Err(PlotError::Header {
                 path: path.to_path_buf(),
-                expected: header.join(","),
+                expected: header_line.to_string(),
                 found,
             });
         }
@@ -208,13 +184,13 @@ impl Table {
                         "{} fields, expected {} ({})",
                         rec.len(),
                         header.len(),
-                        header.join(",")
+                        header_line
                     ),
                 ));
             }
             let values = rec
                 .iter()
-                .zip(header)
+                .zip(&header)
                 .map(|(s, col)| match s.trim().parse::<f64>() {
                     Ok(v) if v.is_finite() => Ok(v),
                     Ok(v) => Err(row_err(line, format!("column {col}: {v} is not finite"))),
