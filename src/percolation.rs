@@ -121,7 +121,8 @@ pub struct Summary {
     pub d_perp_m2_s: Option<f64>,
     /// Longitudinal dispersion D_∥ from ⟨Δz²⟩ = 2 D_∥ t (4.6), m²/s.
     pub d_par_m2_s: Option<f64>,
-    /// Exits that fell outside the 20 × 20 receptacle grid.
+    /// Exits that fell outside the receptacle grid (`observers.receptacle_cells`² cells of
+    /// `observers.receptacle_cell`; the experiment's 20 × 20 of 10 mm by default).
     pub receptacle_outside: usize,
     /// Time steps taken (soft engine; `None` for the event engine, which has none).
     pub steps: Option<u64>,
@@ -203,7 +204,8 @@ pub fn analyse(
         }
     };
     let c = built.receptacle_centre;
-    let (_, outside) = obs.receptacle_grid(c[0], c[1], 0.01, 20);
+    let (_, outside) =
+        obs.receptacle_grid(c[0], c[1], built.receptacle_cell, built.receptacle_cells);
     let mut out = Summary {
         engine: engine.into(),
         released: obs.released,

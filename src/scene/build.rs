@@ -125,6 +125,8 @@ impl Scene {
             particle_diameter: d,
             bed_top,
             receptacle_centre: placed.receptacle_centre,
+            receptacle_cell: self.observers.receptacle_cell,
+            receptacle_cells: self.observers.receptacle_cells,
             blob_ids: placed.blob_ids,
             t_c,
         })
@@ -388,7 +390,7 @@ impl Scene {
 
     /// The Powell bed's sphere count, estimated from its volume at the random-packing fraction
     /// 0.6 (Lominé 2007 §3.3); `None` for a data-file bed.
-    pub(crate) fn estimated_bed_spheres(&self) -> Option<f64> {
+    pub fn estimated_bed_spheres(&self) -> Option<f64> {
         match &self.bed {
             BedSpec::Powell {
                 height_over_d,

@@ -386,6 +386,10 @@ pub struct BuiltScene {
     pub bed_top: f64,
     /// Receptacle centre (x, y), m (the first blob's lateral centre).
     pub receptacle_centre: [f64; 2],
+    /// Receptacle cell side, m (`observers.receptacle_cell`).
+    pub receptacle_cell: f64,
+    /// Receptacle cells per side (`observers.receptacle_cells`).
+    pub receptacle_cells: usize,
     /// Particle ids of each blob, in the order of [`Scene::blobs`] (empty when the particles
     /// come from a data file).
     pub blob_ids: Vec<std::ops::Range<u32>>,

@@ -141,6 +141,19 @@ pub fn run(req: RunRequest) -> Result<RunReport, CliError> {
     }
     let file = scene_cmd::load(req.scene.as_deref(), &set)?;
     let scene = file.scene.clone();
+    announce_large(&scene);
+    // An unwritable folder or one holding a run is refused before the bed is generated.
+    crate::output::prepare_folder(&req.out, req.force)?;
+    if req.force {
+        // The run loop's own files from the run replaced (the writers clear theirs): a
+        // stale summary would make a killed new run look complete to `resume`.
+        for f in ["summary.json", "final.data"] {
+            let p = req.out.join(f);
+            if p.exists() {
+                std::fs::remove_file(&p).map_err(|e| CliError::io(&p, e))?;
+            }
+        }
+    }
     let mut built = scene_cmd::build(&file)?;
     // energy.csv's dissipated columns need the engine's ledger, which costs ~7 % of a step:
     // on only when the file is asked for.
@@ -148,7 +161,7 @@ pub fn run(req: RunRequest) -> Result<RunReport, CliError> {
     for w in &built.warnings {
         eprintln!("warning: {w}");
     }
-    let info = run_info(&scene, &built);
+    let info = run_info(&built);
     let outputs_spec = engine_outputs(&scene.outputs, built.engine);
     let plan = RunPlan {
         start_time: built.system.time,
@@ -180,6 +193,27 @@ pub fn run(req: RunRequest) -> Result<RunReport, CliError> {
             end.finish(&req.out)
         }
         EngineKind::Event => run_event(ctx),
+    }
+}
+
+/// Particles or bed spheres from which generating the scene alone takes noticeable time.
+const LARGE: f64 = 1e6;
+
+/// Says, before the bed and blobs are generated, that a large scene will take a while to build
+/// and what it will hold (the full estimate of its run comes with `tamis scene check`).
+fn announce_large(scene: &Scene) {
+    let particles: f64 = scene.blobs.iter().map(|b| b.count.max(0) as f64).sum();
+    let bed = scene.estimated_bed_spheres().unwrap_or(0.0);
+    if particles >= LARGE || bed >= LARGE {
+        let memory = tamis::scene::FIXED_BYTES
+            + tamis::scene::BYTES_PER_PARTICLE * particles
+            + tamis::scene::BYTES_PER_BED_SPHERE * bed;
+        eprintln!(
+            "note: generating {particles:.0} particles and about {bed:.0} bed spheres (about \
+             {:.1} GB of memory) before the run starts; `tamis scene check` estimates its \
+             steps and wall time",
+            memory / 1e9
+        );
     }
 }
 
@@ -263,7 +297,7 @@ pub const INTERRUPTED: &str = "Interrupted";
 
 /// The resolved geometry and provenance of a run (`run.json`), for `tamis plot` and readers
 /// of the folder that do not rebuild the scene.
-pub fn run_info(scene: &Scene, built: &BuiltScene) -> RunInfo {
+pub fn run_info(built: &BuiltScene) -> RunInfo {
     let (version, commit) = crate::provenance();
     let soft = built.engine == EngineKind::Soft;
     RunInfo {
@@ -278,8 +312,8 @@ pub fn run_info(scene: &Scene, built: &BuiltScene) -> RunInfo {
         exit_floor_z_m: built.config.observers.exit_floor_z,
         box_m: built.system.domain.lengths().to_array(),
         receptacle_centre_m: built.receptacle_centre,
-        receptacle_cell_m: scene.observers.receptacle_cell,
-        receptacle_cells: scene.observers.receptacle_cells,
+        receptacle_cell_m: built.receptacle_cell,
+        receptacle_cells: built.receptacle_cells,
         dt_s: soft.then_some(built.config.dt),
         t_c_s: soft.then_some(built.t_c),
     }

@@ -112,7 +112,11 @@ fn elution(data: &RunData, out: &Path, report: &mut PlotReport) -> Result<(), Pl
     let obs = &data.observations;
     let mut skip = |why: String| report.notes.push(format!("elution.svg skipped: {why}"));
     let Some(x) = data.info.transit_depth() else {
-        skip("run.json has no h_init_m, so the transit times t_exit − t_init are unknown".into());
+        skip(
+            "run.json has no first-passage plane above the exit plane (h_init_m absent, or a bed \
+             shallower than its 2 D depth), so the transit times t_exit − t_init are unknown"
+                .into(),
+        );
         return Ok(());
     };
     if obs.first_passage.is_empty() {
