@@ -16,7 +16,7 @@
 //! ```
 //! use tamis::scene::Scene;
 //!
-//! let mut scene = Scene::small(2.0, 3.0, 10); // H/D = 2, a 3 D × 3 D base, 10 grains
+//! let mut scene = Scene::small(2.0, 5.0, 10); // H/D = 2, a 5 D × 5 D base, 10 grains
 //! scene.stop.time_cap = 0.8; // s
 //! let built = scene.build()?; // validates every choice, generates the bed and the blob
 //! let (outcome, summary) = built.run()?;

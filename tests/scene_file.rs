@@ -455,10 +455,20 @@ fn warnings_for_choices_the_engine_cannot_honour_and_costly_choices() {
     assert!(w.iter().any(|w| w.contains("outputs.energy_interval = 0.01") && w.contains("soft engine only")), "{w:?}");
     let quiet = load("engine = \"event\"\n[effects]\nfriction = false\n[outputs]\nenergy_interval = 0\ncheckpoint_wall_interval = 0\n").unwrap();
     assert!(quiet.build().unwrap().warnings.is_empty());
-    let w = load("threads = 4096\n").unwrap().build().unwrap().warnings;
+    // Beyond the engine's bound it is an error at the key, before anything is built.
+    let e = load("threads = 5000\n")
+        .unwrap()
+        .build()
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("1:11: threads = 5000") && e.contains("<= 1024"),
+        "{e}"
+    );
+    let w = load("threads = 512\n").unwrap().build().unwrap().warnings;
     assert!(
         w.iter()
-            .any(|w| w.contains("threads = 4096 exceeds the") && w.contains("slower")),
+            .any(|w| w.contains("threads = 512 exceeds the") && w.contains("slower")),
         "{w:?}"
     );
     let w = load("dt = 1e-9\n").unwrap().build().unwrap().warnings;

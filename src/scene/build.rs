@@ -178,6 +178,17 @@ impl Scene {
         if self.threads == 0 {
             return Err(invalid("threads", 0.0, "must be >= 1"));
         }
+        if self.threads > tamis_soft::config::MAX_THREADS {
+            return Err(invalid(
+                "threads",
+                self.threads as f64,
+                format!(
+                    "must be <= {} (the soft engine's bound; more threads than cores only slow \
+                     the run)",
+                    tamis_soft::config::MAX_THREADS
+                ),
+            ));
+        }
         check_positive("stop.time_cap", self.stop.time_cap, "s")?;
         check_positive("stop.rest_speed", self.stop.rest_speed, "m/s")?;
         check_positive("stop.rest_time", self.stop.rest_time, "s")?;

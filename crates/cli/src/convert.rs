@@ -44,6 +44,11 @@ pub fn convert(
     set: &[String],
 ) -> Result<String, CliError> {
     let (src, dst) = (kind(input)?, kind(output)?);
+    if frozen_type == 0 {
+        return Err(CliError::Usage(
+            "--frozen-type 0: atom types start at 1 (the peer scenes' bed is type 2)".into(),
+        ));
+    }
     if !set.is_empty() && src != Kind::Scene {
         return Err(CliError::Usage(
             "--set applies to a scene input (.toml) only".into(),
@@ -54,7 +59,8 @@ pub fn convert(
             let built = scene_cmd::build(&scene_cmd::load(Some(input), set)?)?;
             LammpsData::from_system(&built.system, frozen_type)
         }
-        Kind::Data => LammpsData::read(input)?,
+        Kind::Data => LammpsData::read(input)
+            .map_err(|e| CliError::Refused(format!("{}: {e}", input.display())))?,
         Kind::Csv | Kind::Vtu => {
             return Err(CliError::Usage(format!(
                 "{}: CSV and VTK files are outputs only; convert from a scene (.toml) or a \
@@ -94,7 +100,7 @@ pub fn convert(
 
 /// One row per atom: `id,type,frozen,x_m,y_m,z_m,diameter_m,density_kg_m3,vx_m_s,vy_m_s,vz_m_s`.
 fn write_csv(path: &Path, data: &LammpsData, frozen_type: u32) -> Result<(), CliError> {
-    let io = |e: csv::Error| CliError::Usage(format!("{}: {e}", path.display()));
+    let io = |e: csv::Error| CliError::Refused(format!("{}: {e}", path.display()));
     let mut w = csv::Writer::from_path(path).map_err(io)?;
     w.write_record([
         "id",

@@ -37,9 +37,14 @@ pub enum CliError {
     /// A run folder's `run.json` could not be written or read.
     #[error(transparent)]
     Info(#[from] crate::info::InfoError),
-    /// A command that cannot work on its input, with what to do instead.
+    /// A command-line request that cannot work on its input (a conversion that does not
+    /// exist, `--set` where there is no scene), with what to do instead; exit status 2.
     #[error("{0}")]
     Usage(String),
+    /// What a folder or file holds does not allow the command (no checkpoint to resume from,
+    /// a complete run, a record that could not be written), with what to do instead.
+    #[error("{0}")]
+    Refused(String),
 }
 
 impl CliError {

@@ -78,7 +78,7 @@ impl Observer for Interrupt {
 /// Installs the SIGINT/SIGTERM handler (once per process) and returns its flag.
 ///
 /// # Errors
-/// [`CliError::Usage`] if the handler cannot be installed.
+/// [`CliError::Refused`] if the handler cannot be installed.
 pub fn install_interrupt() -> Result<Interrupt, CliError> {
     static FLAG: std::sync::OnceLock<Interrupt> = std::sync::OnceLock::new();
     if let Some(f) = FLAG.get() {
@@ -94,7 +94,7 @@ pub fn install_interrupt() -> Result<Interrupt, CliError> {
         eprintln!("\ninterrupt: stopping at the next step, writing a checkpoint and the outputs");
         h.set();
     })
-    .map_err(|e| CliError::Usage(format!("cannot install the interrupt handler: {e}")))?;
+    .map_err(|e| CliError::Refused(format!("cannot install the interrupt handler: {e}")))?;
     Ok(FLAG.get_or_init(|| flag).clone())
 }
 
@@ -113,10 +113,10 @@ pub struct RunReport {
 /// exit status 130 after an interrupt.
 ///
 /// # Errors
-/// [`CliError::Usage`] if the summary cannot be serialised (a bug).
+/// [`CliError::Refused`] if the summary cannot be serialised (a bug).
 pub fn report(r: RunReport) -> Result<ExitCode, CliError> {
-    let json =
-        serde_json::to_string(&r.summary).map_err(|e| CliError::Usage(format!("summary: {e}")))?;
+    let json = serde_json::to_string(&r.summary)
+        .map_err(|e| CliError::Refused(format!("summary: {e}")))?;
     println!("{json}");
     if r.interrupted {
         eprintln!(
@@ -136,6 +136,11 @@ pub fn report(r: RunReport) -> Result<ExitCode, CliError> {
 /// [`CliError`] for a refused scene, an unwritable folder, or an engine failure.
 pub fn run(req: RunRequest) -> Result<RunReport, CliError> {
     let mut set = req.set.clone();
+    if req.threads == Some(0) {
+        return Err(CliError::Usage(
+            "--threads 0: the force loop needs at least one thread (--threads 1 or more)".into(),
+        ));
+    }
     if let Some(t) = req.threads {
         set.push(format!("threads={t}"));
     }
@@ -172,9 +177,8 @@ pub fn run(req: RunRequest) -> Result<RunReport, CliError> {
         checkpoint_bytes: checkpoint_estimate(&built),
     };
     let mut outputs = OutputSet::open_new(&req.out, &outputs_spec, &plan, req.force)?;
-    write_provenance(&req.out, &scene, &info)?;
     outputs.write_bed(&built.system.bed)?;
-    let ctx = Ctx::new(
+    let mut ctx = Ctx::new(
         &req.out,
         &scene,
         &built,
@@ -182,6 +186,8 @@ pub fn run(req: RunRequest) -> Result<RunReport, CliError> {
         req.progress,
         req.interrupt,
     );
+    // Written once the engine exists: a scene its engine refuses leaves no run in the folder.
+    ctx.provenance = Some(info);
     match built.engine {
         EngineKind::Soft => {
             let end = tamis_soft::with_engine(
@@ -248,10 +254,17 @@ pub fn resume(
     interrupt: Interrupt,
 ) -> Result<RunReport, CliError> {
     let scene_path = dir.join("scene.toml");
+    if !scene_path.is_file() {
+        return Err(CliError::Refused(format!(
+            "{}: not a run folder (it has no scene.toml); `tamis resume` continues a folder \
+             written by `tamis run --out DIR`",
+            dir.display()
+        )));
+    }
     let file = scene_cmd::load(Some(&scene_path), &[])?;
     let scene = file.scene.clone();
     if scene.engine == EngineKind::Event {
-        return Err(CliError::Usage(format!(
+        return Err(CliError::Refused(format!(
             "{}: event-engine runs have no checkpoints; rerun it with `tamis run {}`",
             dir.display(),
             scene_path.display()
@@ -259,18 +272,19 @@ pub fn resume(
     }
     let built = scene_cmd::build(&file)?;
     if let Some(stop) = finished(dir) {
-        return Err(CliError::Usage(format!(
+        return Err(CliError::Refused(format!(
             "{}: the run is complete (it stopped: {stop}); `tamis run --force --out {0}` \
              starts it again",
             dir.display()
         )));
     }
     let latest = checkpoint::find_latest(dir)?;
-    for (path, why) in &latest.skipped {
-        eprintln!("warning: skipped {}: {why}", path.display());
+    for (_, why) in &latest.skipped {
+        // The reason names the file.
+        eprintln!("warning: skipped a checkpoint: {why}");
     }
     let ckpt = latest.checkpoint.ok_or_else(|| {
-        CliError::Usage(format!(
+        CliError::Refused(format!(
             "{}: no checkpoint to resume from (a run writes one every \
              outputs.checkpoint_interval s of simulated time, every \
              outputs.checkpoint_wall_interval s of wall time, and on an interrupt)",
@@ -343,6 +357,8 @@ struct Ctx<'a> {
     progress: Progress,
     interrupt: Interrupt,
     last_checkpoint: Instant,
+    /// `run.json` of a new run, written by [`Ctx::provenance`] when the engine is built.
+    provenance: Option<RunInfo>,
 }
 
 impl<'a> Ctx<'a> {
@@ -374,6 +390,15 @@ impl<'a> Ctx<'a> {
             progress,
             interrupt,
             last_checkpoint: Instant::now(),
+            provenance: None,
+        }
+    }
+
+    /// Marks the folder as a run (`scene.toml`, `run.json`), once, for a new run.
+    fn provenance(&mut self) -> Result<(), CliError> {
+        match self.provenance.take() {
+            Some(info) => write_provenance(&self.dir, self.scene, &info),
+            None => Ok(()),
         }
     }
 
@@ -403,7 +428,7 @@ impl<'a> Ctx<'a> {
     ) -> Result<(), CliError> {
         if let Some(e) = self.outputs.error() {
             // A record that could not be written (a full disk): stop before more is lost.
-            return Err(CliError::Usage(e.to_string()));
+            return Err(CliError::Refused(e.to_string()));
         }
         let t = eng.time();
         self.outputs.sync_moments(&eng.observations().samples)?;
@@ -453,7 +478,7 @@ impl<'a> Ctx<'a> {
         let s = analyse(engine, self.built, obs, inside, stop, work, t);
         let p = self.dir.join("summary.json");
         let json = serde_json::to_string_pretty(&s)
-            .map_err(|e| CliError::Usage(format!("summary: {e}")))?;
+            .map_err(|e| CliError::Refused(format!("summary: {e}")))?;
         std::fs::write(&p, json + "\n").map_err(|e| CliError::io(&p, e))?;
         Ok(s)
     }
@@ -599,6 +624,7 @@ fn drive<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool>(
     ctx: &mut Ctx<'_>,
     eng: &mut Engine<N, T, I, PP>,
 ) -> Result<(StopReason, bool), CliError> {
+    ctx.provenance()?;
     let dt = eng.config().dt;
     ctx.progress
         .restart(eng.time(), eng.observations().exits.len(), eng.steps());
@@ -633,6 +659,7 @@ fn drive<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool>(
 fn run_event(mut ctx: Ctx<'_>) -> Result<RunReport, CliError> {
     let mut engine =
         tamis::percolation::event_engine(ctx.built).map_err(tamis::percolation::RunError::from)?;
+    ctx.provenance()?;
     let out = {
         let mut files = EventOutputs {
             outputs: &mut ctx.outputs,

@@ -6,8 +6,7 @@ mod common;
 
 use std::path::Path;
 
-use assert_cmd::prelude::*;
-use common::{rows, small_scene, summary, tamis, write_scene};
+use common::{rows, run_ok, small_scene, summary, tamis, write_scene};
 use tamis_cli::output::vtk::{read_pvd, read_vtu};
 
 /// The columns of energy.csv as numbers, by header name.
@@ -67,12 +66,7 @@ fn a_frictionless_elastic_run_keeps_its_energy_to_1e_6() {
     s.outputs.energy_interval = 1e-3;
     let file = write_scene(tmp.path(), "elastic.toml", &s);
     let out = tmp.path().join("run");
-    tamis()
-        .args(["run", "--progress", "off", "--out"])
-        .arg(&out)
-        .arg(&file)
-        .assert()
-        .success();
+    run_ok(&file, &out);
     let e = energy(&out);
     assert!(e.len() > 100, "{} energy rows", e.len());
     // The check must have seen contacts: energy stored in springs at some row.
@@ -98,12 +92,7 @@ fn a_damped_frictional_run_closes_its_balance_only_with_the_dissipated_terms() {
     s.outputs.energy_interval = 1e-3;
     let file = write_scene(tmp.path(), "damped.toml", &s);
     let out = tmp.path().join("run");
-    tamis()
-        .args(["run", "--progress", "off", "--out"])
-        .arg(&out)
-        .arg(&file)
-        .assert()
-        .success();
+    run_ok(&file, &out);
     let e = energy(&out);
     let last = e.last().expect("rows");
     let lost = last["dissipated_normal_j"] + last["dissipated_tangential_j"];
@@ -144,12 +133,7 @@ fn the_paraview_series_reads_back_with_the_particles_in_the_box() {
     let bed_spheres = s.build().expect("scene builds").system.bed.len();
     let file = write_scene(tmp.path(), "scene.toml", &s);
     let out = tmp.path().join("run");
-    tamis()
-        .args(["run", "--progress", "off", "--out"])
-        .arg(&out)
-        .arg(&file)
-        .assert()
-        .success();
+    run_ok(&file, &out);
     let series = read_pvd(&out.join("particles.pvd")).expect("pvd parses");
     let end = summary(&out)["simulated_s"].as_f64().expect("simulated_s");
     // One snapshot at t0 and one per 0.05 s of the run.

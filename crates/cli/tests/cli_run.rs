@@ -8,7 +8,7 @@ use std::path::Path;
 use std::time::{Duration, Instant};
 
 use assert_cmd::prelude::*;
-use common::{physics, rows, small_scene, summary, tamis, write_scene};
+use common::{physics, rows, run_ok, small_scene, spawn_run, summary, tamis, write_scene};
 
 #[test]
 fn every_help_exits_zero() {
@@ -37,12 +37,7 @@ fn a_run_writes_a_folder_that_agrees_with_its_summary() {
     scene.outputs.vtk_interval = 0.1;
     let file = write_scene(tmp.path(), "scene.toml", &scene);
     let out = tmp.path().join("run");
-    tamis()
-        .args(["run", "--progress", "off", "--out"])
-        .arg(&out)
-        .arg(&file)
-        .assert()
-        .success();
+    run_ok(&file, &out);
     for f in [
         "scene.toml",
         "run.json",
@@ -181,39 +176,19 @@ fn wait_for_checkpoint(dir: &Path, child: &mut std::process::Child) {
     }
 }
 
-#[test]
-fn resume_after_a_kill_equals_the_uninterrupted_run() {
+/// Runs the resumable scene once through, then starts it again in `cut` and stops it with
+/// `stop` once its first checkpoint is on disk; resumes `cut` and checks it equals the whole
+/// run. `stop` gets the running child and checks how it ended.
+fn cut_and_resume(stop: impl FnOnce(&mut std::process::Child, &Path)) {
     let tmp = tempfile::tempdir().expect("temp dir");
     let file = resumable(tmp.path());
     let whole = tmp.path().join("whole");
-    tamis()
-        .args(["run", "--progress", "off", "--out"])
-        .arg(&whole)
-        .arg(&file)
-        .assert()
-        .success();
+    run_ok(&file, &whole);
 
     let cut = tmp.path().join("cut");
-    let mut child = tamis()
-        .args(["run", "--progress", "off", "--out"])
-        .arg(&cut)
-        .arg(&file)
-        .stdout(std::process::Stdio::null())
-        .stderr(std::process::Stdio::null())
-        .spawn()
-        .expect("tamis starts");
+    let mut child = spawn_run(&file, &cut);
     wait_for_checkpoint(&cut, &mut child);
-    child.kill().expect("kill");
-    let status = child.wait().expect("wait");
-    assert!(
-        !status.success(),
-        "the run finished before the kill: nothing was resumed"
-    );
-    assert!(
-        !cut.join("summary.json").exists(),
-        "a killed run has no summary"
-    );
-
+    stop(&mut child, &cut);
     tamis()
         .args(["resume", "--progress", "off"])
         .arg(&cut)
@@ -222,43 +197,34 @@ fn resume_after_a_kill_equals_the_uninterrupted_run() {
     assert_same_run(&whole, &cut);
 }
 
+#[test]
+fn resume_after_a_kill_equals_the_uninterrupted_run() {
+    cut_and_resume(|child, cut| {
+        child.kill().expect("kill");
+        let status = child.wait().expect("wait");
+        assert!(
+            !status.success(),
+            "the run finished before the kill: nothing was resumed"
+        );
+        assert!(
+            !cut.join("summary.json").exists(),
+            "a killed run has no summary"
+        );
+    });
+}
+
 #[cfg(unix)]
 #[test]
 fn an_interrupt_writes_a_checkpoint_and_resume_finishes_the_same_run() {
-    let tmp = tempfile::tempdir().expect("temp dir");
-    let file = resumable(tmp.path());
-    let whole = tmp.path().join("whole");
-    tamis()
-        .args(["run", "--progress", "off", "--out"])
-        .arg(&whole)
-        .arg(&file)
-        .assert()
-        .success();
-
-    let cut = tmp.path().join("cut");
-    let mut child = tamis()
-        .args(["run", "--progress", "off", "--out"])
-        .arg(&cut)
-        .arg(&file)
-        .stdout(std::process::Stdio::null())
-        .stderr(std::process::Stdio::null())
-        .spawn()
-        .expect("tamis starts");
-    wait_for_checkpoint(&cut, &mut child);
-    let pid = child.id().to_string();
-    let sent = std::process::Command::new("kill")
-        .args(["-INT", &pid])
-        .status()
-        .expect("kill -INT");
-    assert!(sent.success());
-    let status = child.wait().expect("wait");
-    assert_eq!(status.code(), Some(130), "an interrupted run exits 130");
-    let s = summary(&cut);
-    assert_eq!(s["stop"], "Interrupted");
-    tamis()
-        .args(["resume", "--progress", "off"])
-        .arg(&cut)
-        .assert()
-        .success();
-    assert_same_run(&whole, &cut);
+    cut_and_resume(|child, cut| {
+        let pid = child.id().to_string();
+        let sent = std::process::Command::new("kill")
+            .args(["-INT", &pid])
+            .status()
+            .expect("kill -INT");
+        assert!(sent.success());
+        let status = child.wait().expect("wait");
+        assert_eq!(status.code(), Some(130), "an interrupted run exits 130");
+        assert_eq!(summary(cut)["stop"], "Interrupted");
+    });
 }

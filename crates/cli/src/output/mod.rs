@@ -63,7 +63,7 @@ pub enum OutputError {
     },
     /// The folder already holds a run and overwriting was not asked for.
     #[error(
-        "{}: the folder already holds a run ({marker} exists); choose another folder or ask to overwrite it",
+        "{}: the folder already holds a run ({marker} exists); choose another folder (--out) or replace it (tamis run --force)",
         path.display()
     )]
     AlreadyARun {

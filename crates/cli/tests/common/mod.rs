@@ -58,3 +58,31 @@ pub fn physics(mut s: serde_json::Value) -> serde_json::Value {
     }
     s
 }
+
+/// Runs `tamis run SCENE --out OUT` without progress and asserts it succeeds.
+pub fn run_ok(scene: &Path, out: &Path) {
+    let o = tamis()
+        .args(["run", "--progress", "off", "--out"])
+        .arg(out)
+        .arg(scene)
+        .output()
+        .expect("tamis runs");
+    assert!(
+        o.status.success(),
+        "tamis run {}: {}",
+        scene.display(),
+        String::from_utf8_lossy(&o.stderr)
+    );
+}
+
+/// Starts `tamis run SCENE --out OUT` in the background (output discarded).
+pub fn spawn_run(scene: &Path, out: &Path) -> std::process::Child {
+    tamis()
+        .args(["run", "--progress", "off", "--out"])
+        .arg(out)
+        .arg(scene)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .expect("tamis starts")
+}
