@@ -3,11 +3,12 @@
 The particles are drawn as spheres of their diameter coloured by their speed |velocity|, the
 bed as translucent grey spheres, offscreen. From the repository root:
 
-    cargo run -p tamis-cli --example snapshot_demo -- target/snapshot-demo
+    cargo run --release -p tamis-cli -- run target/snap.toml --out target/snap   # see docs/outputs.md
     pip install vtk
-    python3 docs/img/render_snapshot.py target/snapshot-demo docs/img/snapshot.png --box 0 0.08
+    python3 docs/img/render_snapshot.py target/snap docs/img/snapshot.png --index 4
 
-Positions in the snapshots are unwrapped (a particle that crossed the lateral periodic boundary
+`tamis run` folds its snapshots' positions into the periodic box; the positions of
+`crates/cli/examples/snapshot_demo.rs`'s series are unwrapped (a particle that crossed the lateral periodic boundary
 is outside the box); `--box LO HI` folds x and y into [LO, HI) for the picture.
 
 (Where offscreen rendering needs an X server: `xvfb-run -a python3 docs/img/...`.)

@@ -33,7 +33,8 @@ pub struct Snapshot<'a> {
     pub time: f64,
     /// Particle ids.
     pub ids: &'a [u32],
-    /// Centres (unwrapped), m.
+    /// Centres, m, as the caller gives them (`tamis run` folds them into the periodic box;
+    /// [`Snapshot::from_view`] keeps the engine's unwrapped ones).
     pub pos: &'a [DVec3],
     /// Velocities, m/s.
     pub vel: &'a [DVec3],
