@@ -7,9 +7,8 @@ bed as translucent grey spheres, offscreen. From the repository root:
     pip install vtk
     python3 docs/img/render_snapshot.py target/snap docs/img/snapshot.png --index 4
 
-`tamis run` folds its snapshots' positions into the periodic box; the positions of
-`crates/cli/examples/snapshot_demo.rs`'s series are unwrapped (a particle that crossed the lateral periodic boundary
-is outside the box); `--box LO HI` folds x and y into [LO, HI) for the picture.
+`tamis run` folds its snapshots' positions into the periodic box; for a series of unwrapped
+positions (`Snapshot::from_view`), `--box LO HI` folds x and y into [LO, HI) for the picture.
 
 (Where offscreen rendering needs an X server: `xvfb-run -a python3 docs/img/...`.)
 """
