@@ -70,10 +70,11 @@ pub fn git_commit_in(root: &Path) -> String {
         "--",
         "crates",
         "src",
+        "xtask",
     ])
     .is_some_and(|s| !s.is_empty());
     if dirty {
-        format!("{head} (engine sources modified in the work tree)")
+        format!("{head} (sources modified in the work tree)")
     } else {
         head
     }

@@ -1,71 +1,84 @@
-//! `cargo xtask validate [--quick | --full] [--only fig3_2,fig4_14] [--seed S] [--list]`:
-//! reproduces the thesis figures (Lominé 2007, chapters 3–5) from tamis' own engines
-//! and analysis, and writes `docs/validation/README.md` (tables, the thesis expectation next to
-//! the measured trend) and one SVG per figure.
+//! `cargo xtask validate [--smoke | --quick | --full] [--only 4.13,4.14] [--jobs N] [--resume]
+//! [--store DIR] [--strict] [--list]`: the command line, the report and the plots of
+//! `tamis-validate`, whose registry holds every figure (claim, engine, scenes, criterion).
 //!
-//! `--quick` (the default) runs every figure at reduced sizes and seeds (CI-sized, minutes);
-//! `--full` uses thesis-sized parameters. Both are complete reports. `--only` is a partial run:
-//! it writes its report and SVGs under `target/xtask/partial/docs/validation/` ([`crate::out`])
-//! and leaves the committed `docs/validation/README.md` alone. Nothing is hard-coded: every verdict is computed from
-//! the runs of this invocation, and a trend that disagrees with the thesis is reported as such.
+//! Runs are stored by content key under `target/xtask/validate/<mode>/runs/` as they finish,
+//! so an interrupted campaign loses only the runs in flight. A plain invocation reuses stored
+//! runs made at the same commit; `--resume` reuses any stored run of the same scene (across
+//! commits: the report counts them).
 //!
-//! Layout: [`scene`] describes the shared percolation scene as a `tamis::scene::Scene` and
-//! runs it on either engine through the facade, [`trend`] turns a series into a verdict,
-//! [`plot`] draws SVGs, [`report`] writes the README; one module per figure family ([`packing`], [`collapse`], [`percolation`], [`dispersion`],
-//! [`soft`], [`mixing`]).
+//! Exit status: 1 when a figure disagrees with the thesis (with `--strict`, also when one is
+//! inconclusive); in smoke mode, whose scenes are too small to judge the thesis, 1 when a
+//! scene fails to build. A complete quick or full run writes `docs/validation/README.md`; a
+//! smoke run or one with `--only` writes under `target/xtask/partial/` ([`crate::out`]).
 
-mod collapse;
-mod dispersion;
-mod mixing;
-mod packing;
-mod percolation;
 mod plot;
 mod report;
-mod scene;
-mod soft;
-mod trend;
 
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
 use clap::Parser;
-
-use report::Figure;
+use tamis_validate::{Campaign, Mode, Results, Size, Store, Verdict};
 
 #[derive(Parser, Debug)]
 #[command(
     name = "cargo xtask validate",
-    about = "Reproduce the thesis figures into docs/validation/",
-    after_help = "A run with --only is partial: it writes its README.md and SVGs to \
-                  target/xtask/partial/docs/validation/ and leaves the committed report in \
-                  docs/validation/ as it is."
+    about = "Reproduce the thesis figures and judge them (docs/validation/)",
+    after_help = "A run with --only, or in --smoke mode, is partial: it writes its README.md and \
+                  SVGs to target/xtask/partial/docs/validation/ and leaves the committed report \
+                  in docs/validation/ as it is."
 )]
 struct Args {
-    /// Reduced sizes and seeds (default).
+    /// Tiny scenes: exercises every figure's runs and criteria (CI).
+    #[arg(long, conflicts_with_all = ["quick", "full"])]
+    smoke: bool,
+    /// Reduced sizes (default).
     #[arg(long, conflicts_with = "full")]
     quick: bool,
-    /// Thesis-sized parameters (long).
+    /// The thesis's campaign (days on 2 cores; resumable).
     #[arg(long)]
     full: bool,
-    /// Comma-separated figure ids (default: all; see --list). Partial run: writes to
-    /// target/xtask/partial/docs/validation/.
+    /// Comma-separated figure ids (default: all; see --list).
     #[arg(long, value_delimiter = ',')]
     only: Vec<String>,
-    /// Base seed of every packing and blob.
+    /// Runs at once (each run single-threaded; results do not depend on it).
+    #[arg(long, default_value_t = 2)]
+    jobs: usize,
+    /// Reuse every stored run of the same scene, whatever commit made it.
+    #[arg(long)]
+    resume: bool,
+    /// Run store folder (default: target/xtask/validate/<mode>/runs).
+    #[arg(long)]
+    store: Option<PathBuf>,
+    /// First seed of every point.
     #[arg(long, default_value_t = 1)]
     seed: u64,
-    /// Worker threads for independent runs (results do not depend on it).
-    #[arg(long, default_value_t = 2)]
-    threads: usize,
-    /// Print the figure ids and exit.
+    /// Fail on inconclusive figures too.
+    #[arg(long)]
+    strict: bool,
+    /// Print the figure ids and titles, and exit.
     #[arg(long)]
     list: bool,
 }
 
 impl Args {
-    /// A run of some figures only, whose report must not replace the complete one.
+    fn size(&self) -> Size {
+        if self.smoke {
+            Size::Smoke
+        } else if self.full {
+            Size::Full
+        } else {
+            Size::Quick
+        }
+    }
+
+    /// A run whose report must not replace the committed one.
     fn is_partial(&self) -> bool {
-        !self.only.is_empty()
+        !self.only.is_empty() || self.smoke
     }
 }
 
@@ -74,157 +87,90 @@ fn out_dir(root: &Path, a: &Args) -> PathBuf {
     crate::out::report_path(root, "docs/validation", a.is_partial())
 }
 
-/// Run size.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Size {
-    /// Reduced N, heights and seeds.
-    Quick,
-    /// Thesis-sized.
-    Full,
-}
-
-/// What every figure receives: the size, the seed, where to write, and the shared run cache
-/// (figures that need the same scene, e.g. ⟨t⟩ and V_stat against D/d, share its runs).
-pub struct Ctx {
-    /// Run size.
-    pub size: Size,
-    /// Base seed.
-    pub seed: u64,
-    /// Output directory (`docs/validation`).
-    pub out: PathBuf,
-    /// Runs of the percolation scene already done.
-    pub runs: scene::RunCache,
-}
-
-impl Ctx {
-    /// `quick` or `full` depending on the size.
-    pub fn pick<T>(&self, quick: T, full: T) -> T {
-        match self.size {
-            Size::Quick => quick,
-            Size::Full => full,
-        }
-    }
-
-    /// Seeds of the repeated runs of each point.
-    pub fn seeds(&self) -> Vec<u64> {
-        let k = self.pick(2, 4);
-        (0..k).map(|i| self.seed + i).collect()
-    }
-}
-
-/// One figure of the registry.
-struct Entry {
-    id: &'static str,
-    run: fn(&mut Ctx) -> Result<Figure, String>,
-}
-
-/// Every figure, in report order.
-const FIGURES: &[Entry] = &[
-    Entry {
-        id: "fig3_2",
-        run: packing::fig3_2,
-    },
-    Entry {
-        id: "geometry",
-        run: packing::geometry,
-    },
-    Entry {
-        id: "collapse",
-        run: collapse::collapse,
-    },
-    Entry {
-        id: "fig4_12",
-        run: percolation::fig4_12,
-    },
-    Entry {
-        id: "fig4_14",
-        run: percolation::fig4_14,
-    },
-    Entry {
-        id: "fig4_16",
-        run: percolation::fig4_16,
-    },
-    Entry {
-        id: "fig4_18",
-        run: percolation::fig4_18,
-    },
-    Entry {
-        id: "fig4_22",
-        run: percolation::fig4_22,
-    },
-    Entry {
-        id: "fig4_27",
-        run: dispersion::fig4_27,
-    },
-    Entry {
-        id: "fig4_13",
-        run: soft::fig4_13,
-    },
-    Entry {
-        id: "fig4_15",
-        run: soft::fig4_15,
-    },
-    Entry {
-        id: "fig4_21",
-        run: soft::fig4_21,
-    },
-    Entry {
-        id: "fig5_9",
-        run: mixing::fig5_9,
-    },
-    Entry {
-        id: "fig5_10",
-        run: mixing::fig5_10,
-    },
-];
-
-/// Figures not reproduced yet, with the reason (listed in the report).
-const PENDING: &[(&str, &str)] = &[];
-
 /// Runs the command.
 pub fn run(args: &[String]) -> Result<(), String> {
     let a: Args = crate::out::parse_or_exit("cargo xtask validate", args);
+    let all = tamis_validate::all();
     if a.list {
-        for f in FIGURES {
-            println!("{}", f.id);
+        for f in &all {
+            println!("{:6} {:8} {}", f.id, f.thesis_engine.word(), f.title);
         }
         return Ok(());
     }
     for id in &a.only {
-        if !FIGURES.iter().any(|f| f.id == id) {
-            let ids: Vec<&str> = FIGURES.iter().map(|f| f.id).collect();
+        if !all.iter().any(|f| f.id == id) {
+            let ids: Vec<&str> = all.iter().map(|f| f.id).collect();
             return Err(format!("unknown figure id {id:?}; ids: {}", ids.join(", ")));
         }
     }
-    if a.threads == 0 {
-        return Err("--threads = 0: need at least one worker thread".into());
+    if a.jobs == 0 {
+        return Err("--jobs 0: need at least one worker".into());
     }
-    let size = if a.full { Size::Full } else { Size::Quick };
+    let figs: Vec<_> = all
+        .into_iter()
+        .filter(|f| a.only.is_empty() || a.only.iter().any(|o| o == f.id))
+        .collect();
+    let size = a.size();
+    let mode = Mode {
+        base_seed: a.seed,
+        ..Mode::of(size)
+    };
     let root = crate::out::workspace_root();
     let out = out_dir(&root, &a);
     if a.is_partial() {
-        crate::out::announce_partial("validate --only", &out);
+        crate::out::announce_partial("validate --only / --smoke", &out);
     }
     std::fs::create_dir_all(&out).map_err(|e| format!("create {}: {e}", out.display()))?;
-    let mut ctx = Ctx {
-        size,
-        seed: a.seed,
-        out: out.clone(),
-        runs: scene::RunCache::new(a.threads),
+    let store_dir = a.store.clone().unwrap_or_else(|| {
+        root.join("target/xtask/validate")
+            .join(size.word())
+            .join("runs")
+    });
+    let store = Store::open(&store_dir).map_err(|e| e.to_string())?;
+    let commit = crate::sysinfo::git_commit_in(&root);
+    let load_start = crate::sysinfo::load_avg();
+    let executed = Arc::new(AtomicUsize::new(0));
+    let ex = executed.clone();
+    let campaign = Campaign {
+        store: Some(store),
+        jobs: a.jobs,
+        commit: commit.clone(),
+        on_run: Some(Box::new(move |e| {
+            ex.fetch_add(1, Ordering::Relaxed);
+            eprintln!(
+                "  [{}/{}] {} {}: {}",
+                e.finished,
+                e.total,
+                e.key,
+                e.what,
+                match &e.error {
+                    None => format!("{:.1} s", e.wall_s),
+                    Some(err) => format!("failed: {err}"),
+                }
+            );
+        })),
+        reuse_commit: (!a.resume).then(|| commit.clone()),
     };
+    eprintln!(
+        "validate: {} figures, mode {}, run store {}",
+        figs.len(),
+        size.word(),
+        store_dir.display()
+    );
     let t0 = Instant::now();
-    let mut figures = Vec::new();
-    for f in FIGURES
-        .iter()
-        .filter(|f| a.only.is_empty() || a.only.iter().any(|o| o == f.id))
-    {
-        eprintln!("validate: {} ...", f.id);
-        let t = Instant::now();
-        let mut fig = (f.run)(&mut ctx).map_err(|e| format!("{}: {e}", f.id))?;
-        fig.wall_s = t.elapsed().as_secs_f64();
-        eprintln!("validate: {} done in {:.1} s", f.id, fig.wall_s);
-        figures.push(fig);
+    let mut results = Results::default();
+    let judged = tamis_validate::evaluate(&figs, &mode, &campaign, &mut results)
+        .map_err(|e| e.to_string())?;
+    let mut plots: BTreeMap<&str, Vec<String>> = BTreeMap::new();
+    for f in &judged {
+        for p in &f.judgement.plots {
+            match plot::draw(&out, p) {
+                Ok(file) => plots.entry(f.id).or_default().push(file),
+                Err(e) => eprintln!("validate: Fig {} plot {}: {e}", f.id, p.name),
+            }
+        }
     }
+    let failed: Vec<_> = results.records().filter(|r| r.error.is_some()).collect();
     let mut command = String::from("cargo xtask validate");
     for s in args {
         command.push(' ');
@@ -232,19 +178,56 @@ pub fn run(args: &[String]) -> Result<(), String> {
     }
     let header = report::Header {
         command,
-        size,
-        seed: a.seed,
-        commit: crate::sysinfo::git_commit_in(&root),
+        mode: size.word().into(),
+        seeds: (mode.seeds, mode.max_seeds),
+        commit: commit.clone(),
+        date: crate::sysinfo::date_utc(),
+        machine: crate::sysinfo::machine(),
+        load_start,
         wall_s: t0.elapsed().as_secs_f64(),
-        threads: a.threads,
+        jobs: a.jobs,
+        runs: results.len(),
+        executed: executed.load(Ordering::Relaxed),
+        foreign_commit_runs: results.records().filter(|r| r.commit != commit).count(),
+        failed_runs: failed.len(),
+        engine_s: results.records().map(|r| r.wall_s).sum(),
     };
     let readme = out.join("README.md");
-    report::write(&readme, &header, &figures, PENDING)?;
+    std::fs::write(&readme, report::render(&header, &judged, &plots))
+        .map_err(|e| format!("write {}: {e}", readme.display()))?;
     println!("wrote {}", readme.display());
-    for f in &figures {
-        for p in &f.plots {
-            println!("wrote {}", out.join(p).display());
+    let count = |v: Verdict| judged.iter().filter(|f| f.verdict == v).count();
+    println!(
+        "validate: {} agree, {} disagree, {} inconclusive, {} not attempted",
+        count(Verdict::Agrees),
+        count(Verdict::Disagrees),
+        count(Verdict::Inconclusive),
+        count(Verdict::NotAttempted)
+    );
+    for f in judged.iter().filter(|f| f.verdict == Verdict::Disagrees) {
+        println!("  Fig {} disagrees: {}", f.id, f.title);
+    }
+    let broken: Vec<_> = failed
+        .iter()
+        .filter(|r| r.error.as_deref().is_some_and(|e| e.starts_with("scene:")))
+        .collect();
+    for r in &broken {
+        eprintln!(
+            "validate: run {} cannot be built: {}",
+            r.key,
+            r.error.as_deref().unwrap_or("")
+        );
+    }
+    let fail = match size {
+        Size::Smoke => !broken.is_empty(),
+        _ => {
+            !broken.is_empty()
+                || count(Verdict::Disagrees) > 0
+                || (a.strict && count(Verdict::Inconclusive) > 0)
         }
+    };
+    if fail {
+        std::process::exit(1);
     }
     Ok(())
 }
@@ -259,17 +242,21 @@ mod tests {
     }
 
     #[test]
-    fn only_writes_beside_the_committed_report_never_over_it() {
+    fn partial_runs_write_beside_the_committed_report_never_over_it() {
         let root = Path::new("ws");
         let committed = root.join("docs/validation");
         assert_eq!(out_dir(root, &args(&[])), committed);
         assert_eq!(out_dir(root, &args(&["--full"])), committed);
-        let partial = out_dir(root, &args(&["--only", "fig3_2"]));
-        assert_ne!(partial, committed);
-        assert!(
-            !partial.starts_with(root.join("docs")),
-            "{}",
-            partial.display()
-        );
+        for a in [&["--only", "3.2"][..], &["--smoke"][..]] {
+            let partial = out_dir(root, &args(a));
+            assert_ne!(partial, committed);
+            assert!(
+                !partial.starts_with(root.join("docs")),
+                "{}",
+                partial.display()
+            );
+        }
+        assert_eq!(args(&["--smoke"]).size(), Size::Smoke);
+        assert_eq!(args(&[]).size(), Size::Quick);
     }
 }

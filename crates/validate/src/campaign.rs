@@ -372,6 +372,9 @@ pub struct Campaign {
     pub commit: String,
     /// Called after each finished run.
     pub on_run: Option<Box<dyn Fn(&RunEvent) + Sync>>,
+    /// Reuse only stored records made at this commit (`None`: any record of the same key,
+    /// i.e. resume across commits).
+    pub reuse_commit: Option<String>,
 }
 
 impl Campaign {
@@ -382,6 +385,7 @@ impl Campaign {
             jobs,
             commit: "unknown".into(),
             on_run: None,
+            reuse_commit: None,
         }
     }
 
@@ -397,7 +401,12 @@ impl Campaign {
             if results.map.contains_key(&k) || todo.contains_key(&k) {
                 continue;
             }
-            if let Some(r) = self.store.as_ref().and_then(|st| st.load(&k)) {
+            if let Some(r) = self
+                .store
+                .as_ref()
+                .and_then(|st| st.load(&k))
+                .filter(|r| self.reuse_commit.as_ref().is_none_or(|c| *c == r.commit))
+            {
                 results.insert(r);
                 continue;
             }
@@ -508,6 +517,7 @@ mod tests {
             on_run: Some(Box::new(move |_| {
                 c2.fetch_add(1, Ordering::Relaxed);
             })),
+            reuse_commit: Some("test".into()),
         };
         let mut res = Results::default();
         camp.run(&specs, &mut res).unwrap();
@@ -535,6 +545,19 @@ mod tests {
                 .flatten()
                 .any(|e| e.file_name().to_string_lossy().ends_with(".tmp"))
         );
+        // Records of another commit are not reused unless resuming across commits.
+        let other = Campaign {
+            commit: "other".into(),
+            reuse_commit: Some("other".into()),
+            ..Campaign::in_memory(1)
+        };
+        let other = Campaign {
+            store: Some(store.clone()),
+            ..other
+        };
+        let mut fourth = Results::default();
+        other.run(&specs[..1], &mut fourth).unwrap();
+        assert_eq!(fourth.get(&specs[0]).unwrap().commit, "other");
         let _ = std::fs::remove_dir_all(&dir);
     }
 

@@ -1,11 +1,37 @@
-//! The report's SVG plots: `tamis_cli::svg`, the workspace's one plotting implementation, with
-//! its typed error turned into the `String` every figure of the report returns.
+//! The report's SVG plots: a figure's [`tamis_validate::registry::Plot`] drawn with
+//! `tamis_cli::svg`, the workspace's one plotting implementation. Failed points are not drawn
+//! (the report's tables list them with their reason).
 
 use std::path::Path;
 
-pub use tamis_cli::svg::{Axes, Series};
+use tamis_cli::svg::{Axes, Series, xy};
+use tamis_validate::registry::Plot;
 
-/// [`tamis_cli::svg::xy`] with the error as text.
-pub fn xy(path: &Path, axes: &Axes, series: &[Series]) -> Result<(), String> {
-    tamis_cli::svg::xy(path, axes, series).map_err(|e| e.to_string())
+/// Draws `plot` into `dir/<plot.name>.svg`; returns the file name.
+pub fn draw(dir: &Path, plot: &Plot) -> Result<String, String> {
+    let file = format!("{}.svg", plot.name);
+    let series: Vec<Series> = plot
+        .series
+        .iter()
+        .map(|s| {
+            let mut pts: Vec<(f64, f64, f64)> = s
+                .points
+                .iter()
+                .filter_map(|p| p.y.as_ref().ok().map(|e| (p.x, e.value, e.std_error)))
+                .collect();
+            pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+            Series::new(s.label.clone(), pts)
+        })
+        .collect();
+    xy(
+        &dir.join(&file),
+        &Axes::new(
+            plot.title.clone(),
+            plot.x_label.clone(),
+            plot.y_label.clone(),
+        ),
+        &series,
+    )
+    .map_err(|e| e.to_string())?;
+    Ok(file)
 }

@@ -1,213 +1,223 @@
-//! The report: one [`Figure`] per thesis figure (set-up, checks, table, plots) and the
-//! `docs/validation/README.md` writer.
+//! `docs/validation/README.md`: the header (command, mode, seeds, date, machine, load, commit
+//! — all measured when written), the verdict of every registered figure (attempted or not),
+//! the thesis figures missing from the registry, then one section per figure: claim and
+//! source, criteria, deviations, checks, tables, plots and notes.
 
+use std::collections::BTreeMap;
 use std::fmt::Write as _;
-use std::path::Path;
 
-use super::Size;
+use tamis_validate::figures::THESIS_FIGURES;
+use tamis_validate::verdict::Weight;
+use tamis_validate::{FigureResult, Verdict};
 
-/// Whether a measured trend agrees with the thesis.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Verdict {
-    /// Agrees, and the effect is resolved (beyond twice its standard error).
-    Yes,
-    /// The sign agrees but the effect is within the noise.
-    Weak,
-    /// Disagrees.
-    No,
-    /// Could not be measured (see the figure's notes).
-    Missing,
-}
-
-impl Verdict {
-    fn word(self) -> &'static str {
-        match self {
-            Self::Yes => "yes",
-            Self::Weak => "weak (within noise)",
-            Self::No => "**no**",
-            Self::Missing => "not measured",
-        }
-    }
-}
-
-/// One thesis statement and what this run measured.
-#[derive(Debug, Clone)]
-pub struct Check {
-    /// The thesis' expectation, e.g. "⟨t⟩ decreases with N_p".
-    pub expectation: String,
-    /// What was measured, with numbers.
-    pub measured: String,
-    /// Agreement.
-    pub verdict: Verdict,
-}
-
-/// A Markdown table.
-#[derive(Debug, Clone, Default)]
-pub struct Table {
-    /// Column titles.
-    pub header: Vec<String>,
-    /// Rows (same length as the header).
-    pub rows: Vec<Vec<String>>,
-}
-
-impl Table {
-    /// An empty table with these columns.
-    pub fn new(header: &[&str]) -> Self {
-        Self {
-            header: header.iter().map(|s| (*s).to_string()).collect(),
-            rows: Vec::new(),
-        }
-    }
-
-    /// Appends a row.
-    pub fn row(&mut self, cells: Vec<String>) {
-        self.rows.push(cells);
-    }
-
-    fn markdown(&self, s: &mut String) {
-        let line = |s: &mut String, cells: &[String]| {
-            let _ = writeln!(s, "| {} |", cells.join(" | "));
-        };
-        line(s, &self.header);
-        let _ = writeln!(s, "|{}", "---|".repeat(self.header.len()));
-        for r in &self.rows {
-            line(s, r);
-        }
-    }
-}
-
-/// The reproduction of one thesis figure.
-#[derive(Debug, Clone)]
-pub struct Figure {
-    /// Figure id (the sub-command name).
-    pub id: &'static str,
-    /// Title, with the thesis figure number.
-    pub title: String,
-    /// Scene and parameters.
-    pub setup: String,
-    /// Thesis statements against measurements.
-    pub checks: Vec<Check>,
-    /// Data.
-    pub table: Table,
-    /// SVG files written (relative to the report).
-    pub plots: Vec<String>,
-    /// Remarks (choices, failed runs, caveats).
-    pub notes: Vec<String>,
-    /// Wall time of the figure, s (filled by the driver).
-    pub wall_s: f64,
-}
-
-impl Figure {
-    /// A figure with no checks, table or plots yet.
-    pub fn new(id: &'static str, title: impl Into<String>, setup: impl Into<String>) -> Self {
-        Self {
-            id,
-            title: title.into(),
-            setup: setup.into(),
-            checks: Vec::new(),
-            table: Table::default(),
-            plots: Vec::new(),
-            notes: Vec::new(),
-            wall_s: 0.0,
-        }
-    }
-}
-
-/// The run's identity, written at the top of the report.
-#[derive(Debug, Clone)]
+/// What the header states.
 pub struct Header {
-    /// Command line.
+    /// The command line.
     pub command: String,
-    /// Size.
-    pub size: Size,
-    /// Base seed.
-    pub seed: u64,
-    /// `git rev-parse HEAD`.
+    /// Mode name.
+    pub mode: String,
+    /// Seeds per point at the start, and the most a figure may grow to.
+    pub seeds: (usize, usize),
+    /// Commit of the code (with a note if the work tree is modified).
     pub commit: String,
-    /// Total wall time, s.
+    /// Date, UTC.
+    pub date: String,
+    /// Machine and load when the report was written.
+    pub machine: String,
+    /// Load average when the campaign started.
+    pub load_start: String,
+    /// Wall time of the command, s.
     pub wall_s: f64,
-    /// Worker threads.
-    pub threads: usize,
+    /// Workers.
+    pub jobs: usize,
+    /// Runs in the results (done now or read from the store).
+    pub runs: usize,
+    /// Runs executed by this command.
+    pub executed: usize,
+    /// Runs recorded at another commit than this one (reused with `--resume`).
+    pub foreign_commit_runs: usize,
+    /// Failed runs.
+    pub failed_runs: usize,
+    /// Engine wall time of all runs, s.
+    pub engine_s: f64,
 }
 
-/// Writes the report.
-pub fn write(
-    path: &Path,
-    h: &Header,
-    figures: &[Figure],
-    pending: &[(&str, &str)],
-) -> Result<(), String> {
+fn esc(s: &str) -> String {
+    s.replace('|', "\\|").replace('\n', " ")
+}
+
+fn verdict_cell(v: Verdict) -> String {
+    match v {
+        Verdict::Disagrees => "**disagrees**".into(),
+        v => v.word().into(),
+    }
+}
+
+/// The report's Markdown.
+pub fn render(h: &Header, figs: &[FigureResult], plots: &BTreeMap<&str, Vec<String>>) -> String {
     let mut s = String::new();
-    let _ = writeln!(s, "# Validation against the thesis figures\n");
+    let _ = writeln!(s, "# Validation against Lominé (2007)\n");
     let _ = writeln!(
         s,
-        "Generated by `{}` — do not edit by hand; re-run the command.\n",
-        h.command
-    );
-    let _ = writeln!(
-        s,
-        "- mode: {}, base seed {}, {} worker thread(s)\n- git commit: `{}`\n- wall time: {:.1} s \
-         (2 shared cores; other jobs were running)\n",
-        match h.size {
-            Size::Quick => "--quick (reduced N, heights and seeds)",
-            Size::Full => "--full (thesis-sized)",
-        },
-        h.seed,
-        h.threads,
+        "Generated by `{}`. Mode **{}**; {}–{} seeds per point (a figure still inconclusive \
+         gets more seeds, up to the maximum). Date {}; commit `{}`; {} worker(s); \
+         {}; load average at the start {}. The command took {:.0} s; it holds {} runs \
+         ({} run now, {} read from the run store, {} recorded at another commit, {} failed), \
+         {:.0} s of engine time.\n",
+        h.command,
+        h.mode,
+        h.seeds.0,
+        h.seeds.1,
+        h.date,
         h.commit,
-        h.wall_s
+        h.jobs,
+        h.machine,
+        h.load_start,
+        h.wall_s,
+        h.runs,
+        h.executed,
+        h.runs - h.executed,
+        h.foreign_commit_runs,
+        h.failed_runs,
+        h.engine_s
     );
     let _ = writeln!(
         s,
-        "Each check states the thesis' qualitative expectation and the trend measured here. \
-         \"yes\" means the effect agrees and exceeds twice its standard error; \"weak\" that its \
-         sign agrees within the noise; \"no\" that it disagrees. Nothing is tuned to agree.\n"
+        "Every numerical figure of the thesis is registered in `crates/validate` with its \
+         claim, the engine the thesis used, the scenes, the observable and the criterion, \
+         fixed before the runs. Verdicts: *agrees* and *disagrees* are decided beyond 2σ \
+         (σ: the standard error over seeds); *inconclusive* means too few points, a failed \
+         run, or error bars too wide to decide; *not attempted* gives its reason. Soft checks \
+         (the thesis's own hedges) are reported but never decide.\n"
     );
-    let _ = writeln!(s, "## Summary\n");
-    let mut summary = Table::new(&["figure", "thesis expectation", "measured", "agrees"]);
-    for f in figures {
-        for c in &f.checks {
-            summary.row(vec![
-                format!("[{}](#{})", f.id, f.id),
-                c.expectation.clone(),
-                c.measured.clone(),
-                c.verdict.word().to_string(),
-            ]);
-        }
+    let mut count: BTreeMap<Verdict, usize> = BTreeMap::new();
+    for f in figs {
+        *count.entry(f.verdict).or_default() += 1;
     }
-    summary.markdown(&mut s);
-    if !pending.is_empty() {
-        let _ = writeln!(s, "\nPending:\n");
-        for (ids, why) in pending {
-            let _ = writeln!(s, "- {ids}: {why}.");
-        }
+    let _ = writeln!(
+        s,
+        "**{} figures: {} agree, {} disagree, {} inconclusive, {} not attempted.**\n",
+        figs.len(),
+        count.get(&Verdict::Agrees).unwrap_or(&0),
+        count.get(&Verdict::Disagrees).unwrap_or(&0),
+        count.get(&Verdict::Inconclusive).unwrap_or(&0),
+        count.get(&Verdict::NotAttempted).unwrap_or(&0)
+    );
+    let missing: Vec<&str> = THESIS_FIGURES
+        .iter()
+        .copied()
+        .filter(|id| !figs.iter().any(|f| f.id == *id))
+        .collect();
+    if !missing.is_empty() {
+        let _ = writeln!(
+            s,
+            "Thesis figures not in this report (not registered, or left out by `--only`): {}.\n",
+            missing.join(", ")
+        );
     }
-    for f in figures {
-        let _ = writeln!(s, "\n<a id=\"{}\"></a>\n## {} — {}\n", f.id, f.id, f.title);
-        let _ = writeln!(s, "{}\n", f.setup);
-        let _ = writeln!(s, "Wall time {:.1} s.\n", f.wall_s);
-        for c in &f.checks {
+    let _ = writeln!(
+        s,
+        "| Fig | What | Thesis engine | tamis | Verdict | Seeds | Runs (failed) | Engine s |\n|---|---|---|---|---|---|---|---|"
+    );
+    for f in figs {
+        let _ = writeln!(
+            s,
+            "| [{id}](#fig-{anchor}) | {t} | {te} | {e} | {v} | {seeds} | {r} ({fr}) | {w:.0} |",
+            id = f.id,
+            anchor = anchor(f.id),
+            t = esc(f.title),
+            te = f.thesis_engine.word(),
+            e = esc(if f.engine.is_empty() {
+                "–"
+            } else {
+                &f.engine
+            }),
+            v = verdict_cell(f.verdict),
+            seeds = if f.runs == 0 { 0 } else { f.seeds },
+            r = f.runs,
+            fr = f.failed_runs,
+            w = f.run_wall_s
+        );
+    }
+    for f in figs {
+        let _ = writeln!(
+            s,
+            "\n## <a id=\"fig-{}\"></a>Fig {} — {}\n",
+            anchor(f.id),
+            f.id,
+            f.title
+        );
+        let _ = writeln!(s, "**Verdict: {}.**\n", verdict_cell(f.verdict));
+        let _ = writeln!(
+            s,
+            "- Thesis ({}; {}): {}",
+            f.source,
+            f.thesis_engine.word(),
+            f.claim
+        );
+        let _ = writeln!(s, "- Criteria: {}", f.criteria);
+        if !f.engine.is_empty() {
+            let _ = writeln!(s, "- tamis: {}", f.engine);
+        }
+        if let Some(why) = &f.not_attempted {
+            let _ = writeln!(s, "- Not attempted: {why}");
+        }
+        for d in &f.deviations {
+            let _ = writeln!(s, "- Deviation: {d}");
+        }
+        let j = &f.judgement;
+        if !j.checks.is_empty() {
             let _ = writeln!(
                 s,
-                "- thesis: {} — measured: {} — agrees: {}",
-                c.expectation,
-                c.measured,
-                c.verdict.word()
+                "\n| Claim | Criterion | Measured | Verdict |\n|---|---|---|---|"
             );
-        }
-        if !f.table.header.is_empty() {
-            s.push('\n');
-            f.table.markdown(&mut s);
-        }
-        for p in &f.plots {
-            let _ = writeln!(s, "\n![{}]({p})", f.id);
-        }
-        if !f.notes.is_empty() {
-            s.push('\n');
-            for n in &f.notes {
-                let _ = writeln!(s, "- {n}");
+            for c in &j.checks {
+                let soft = if c.weight == Weight::Soft {
+                    " (soft)"
+                } else {
+                    ""
+                };
+                let _ = writeln!(
+                    s,
+                    "| {}{} | {} | {} | {} |",
+                    esc(&c.claim),
+                    soft,
+                    esc(&c.criterion),
+                    esc(&c.outcome.measured),
+                    verdict_cell(c.outcome.verdict)
+                );
             }
         }
+        for t in &j.tables {
+            let _ = writeln!(
+                s,
+                "\n| {} |",
+                t.header
+                    .iter()
+                    .map(|h| esc(h))
+                    .collect::<Vec<_>>()
+                    .join(" | ")
+            );
+            let _ = writeln!(s, "|{}", "---|".repeat(t.header.len()));
+            for r in &t.rows {
+                let _ = writeln!(
+                    s,
+                    "| {} |",
+                    r.iter().map(|c| esc(c)).collect::<Vec<_>>().join(" | ")
+                );
+            }
+        }
+        for n in &j.notes {
+            let _ = writeln!(s, "\n{n}");
+        }
+        for p in plots.get(f.id).into_iter().flatten() {
+            let _ = writeln!(s, "\n![Fig {}]({p})", f.id);
+        }
     }
-    std::fs::write(path, s).map_err(|e| format!("write {}: {e}", path.display()))
+    s
+}
+
+/// HTML anchor of a figure id.
+pub fn anchor(id: &str) -> String {
+    id.replace('.', "_")
 }
