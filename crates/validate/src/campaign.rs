@@ -78,6 +78,44 @@ impl RunSpec {
         RunKey(d.iter().take(12).map(|b| format!("{b:02x}")).collect())
     }
 
+    /// The run as a self-contained text (JSON: the resolved scene TOML and the probes), for a
+    /// task that runs it elsewhere (a cluster job, `tamis sweep`); [`RunSpec::from_text`]
+    /// reads it back with the same key.
+    ///
+    /// # Errors
+    /// A message when the scene cannot be written out.
+    pub fn to_text(&self) -> Result<String, String> {
+        let file = SpecFile {
+            key: self.key(),
+            scene_toml: self.scene.to_toml_resolved().map_err(|e| e.to_string())?,
+            probes: self.probes.clone(),
+        };
+        serde_json::to_string_pretty(&file).map_err(|e| e.to_string())
+    }
+
+    /// Reads [`RunSpec::to_text`]'s output back, checking that the key it names is the key of
+    /// what it holds (the same tamis version and record format).
+    ///
+    /// # Errors
+    /// A message when the text is not a run, its scene is invalid, or its key differs.
+    pub fn from_text(text: &str) -> Result<Self, String> {
+        let file: SpecFile = serde_json::from_str(text).map_err(|e| format!("run spec: {e}"))?;
+        let scene =
+            Scene::from_toml(&file.scene_toml).map_err(|e| format!("run spec scene: {e}"))?;
+        let spec = Self {
+            scene,
+            probes: file.probes,
+        };
+        let key = spec.key();
+        if key != file.key {
+            return Err(format!(
+                "run spec names key {} but holds run {key} (written by another tamis version or record format)",
+                file.key
+            ));
+        }
+        Ok(spec)
+    }
+
     /// Rough relative cost, to start the longest runs first: particles × simulated-time cap
     /// (÷ dt divisor's inverse for the soft engine).
     fn cost(&self) -> f64 {
@@ -88,6 +126,14 @@ impl RunSpec {
         };
         n * per
     }
+}
+
+/// The file form of a [`RunSpec`].
+#[derive(Debug, Clone, Serialize, Deserialize)]
+struct SpecFile {
+    key: RunKey,
+    scene_toml: String,
+    probes: Probes,
 }
 
 /// A finished (or failed) run, as stored.
@@ -500,6 +546,20 @@ mod tests {
             ..Probes::default()
         });
         assert_ne!(a.key(), p.key(), "probes are part of the key");
+    }
+
+    #[test]
+    fn a_spec_survives_its_text_form() {
+        let s = tiny(5, 3).with_probes(Probes {
+            snapshots_at: vec![0.5],
+            ..Probes::default()
+        });
+        let t = s.to_text().unwrap();
+        let back = RunSpec::from_text(&t).unwrap();
+        assert_eq!(back.key(), s.key());
+        assert_eq!(execute(&back, "x").obs, execute(&s, "x").obs);
+        let tampered = t.replace(&s.key().0, "0123");
+        assert!(RunSpec::from_text(&tampered).unwrap_err().contains("key"));
     }
 
     #[test]

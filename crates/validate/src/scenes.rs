@@ -213,6 +213,10 @@ impl Percolation {
                 100.0 * self.dispersion
             ));
         }
+        v.push(format!(
+            "base {0} D × {0} D, laterally periodic (unstated in chapter 4)",
+            self.lateral_over_d
+        ));
         if self.engine == EngineKind::Soft {
             if (self.stiffness - 1.0).abs() > 1e-12 {
                 v.push(format!(
@@ -224,6 +228,18 @@ impl Percolation {
             } else if (self.dt_divisor - 100.0).abs() > 1e-9 {
                 v.push(format!("dt = t_c/{} (thesis t_c/100)", self.dt_divisor));
             }
+            if self.mu > 0.0 {
+                v.push(format!(
+                    "unstated in the thesis, chosen: μ = {}, Cundall–Strack with k_t = 2/7 k_n, rotation on, velocity Verlet",
+                    self.mu
+                ));
+            }
+        } else {
+            v.push(
+                "event engine's rest rule: a particle that stops bouncing becomes a fixed \
+                 obstacle and is counted trapped (the thesis states no such rule)"
+                    .into(),
+            );
         }
         v
     }

@@ -9,6 +9,18 @@ pub mod transit;
 
 use crate::registry::FigureSpec;
 
+/// Every numerical figure and table of the thesis (chapters 3–5 and the JSTAT paper of Annex A,
+/// as `shared/validation/plan.md` lists them), which the registry must cover. Figures 3.1,
+/// 3.3–3.19, 4.1, 5.1 and JSTAT 8 are drawings or snapshots; chapter 2 and JSTAT Figs 1–7 are
+/// experimental data.
+pub const THESIS_FIGURES: &[&str] = &[
+    "3.2", "4.2", "4.3", "4.4", "4.5", "4.6", "4.7", "4.8", "4.9", "4.10", "4.11", "4.12", "4.13",
+    "4.14", "4.15", "4.16", "4.17", "4.18", "4.19", "4.20", "4.21", "4.22", "4.23", "4.24", "4.25",
+    "4.26", "4.27", "4.28", "4.29", "4.30", "4.31", "4.32", "4.33", "4.34", "4.35", "4.36", "5.2",
+    "5.3", "5.4", "5.5", "5.6", "5.7", "5.8", "5.9", "5.10", "5.11", "T5.1", "J9", "J10", "J11",
+    "J12", "J13",
+];
+
 /// Every registered figure, in the thesis's order (chapter 3, 4, 5, then Annex A).
 pub fn all() -> Vec<&'static FigureSpec> {
     let mut v: Vec<&'static FigureSpec> = [
