@@ -1,7 +1,8 @@
 //! The `tamis` command's library: the output folder a run writes (CSV records, ParaView
-//! snapshots, checkpoints), the plots of a finished run, and the run loop behind `tamis run`
-//! and `tamis resume`. The binary (`src/main.rs`) is a thin clap front end over it; every
-//! piece is usable from Rust as well.
+//! snapshots, checkpoints), the plots of a finished run, the run loop behind `tamis run`
+//! and `tamis resume`, and the parameter sweeps of `tamis sweep` (on this machine, a Slurm
+//! job array or GNU parallel). The binary (`src/main.rs`) is a thin clap front end over it;
+//! every piece is usable from Rust as well.
 
 pub mod convert;
 pub mod error;
@@ -12,6 +13,7 @@ pub mod progress;
 pub mod run;
 pub mod scene_cmd;
 pub mod svg;
+pub mod sweep;
 
 pub use error::CliError;
 
