@@ -60,6 +60,28 @@ struct Args {
     /// Fail on inconclusive figures too.
     #[arg(long)]
     strict: bool,
+    /// Seeds per point in the first round (default: the mode's; a figure still
+    /// inconclusive doubles them up to the mode's maximum, or to this if larger).
+    #[arg(long)]
+    seeds: Option<usize>,
+    /// Most seeds per point a figure still inconclusive may grow to (default: the mode's).
+    #[arg(long)]
+    max_seeds: Option<usize>,
+    /// Write the campaign's runs not yet in the store as a sweep folder (`tamis sweep`: local,
+    /// Slurm array or GNU parallel; each task stores its run in DIR/store) and exit, instead
+    /// of running them. Judge afterwards with `--store DIR/store --resume`.
+    #[arg(long, value_name = "DIR")]
+    export_sweep: Option<PathBuf>,
+    /// Slurm time limit per task for --export-sweep (e.g. 12:00:00).
+    #[arg(long, requires = "export_sweep")]
+    task_time: Option<String>,
+    /// Slurm memory per task for --export-sweep (e.g. 2G).
+    #[arg(long, requires = "export_sweep")]
+    task_mem: Option<String>,
+    /// Run nothing: judge from the run store only (runs not there count as not run, so
+    /// their figures are inconclusive). For a campaign collected from a cluster, or cut short.
+    #[arg(long)]
+    store_only: bool,
     /// Print the figure ids and titles, and exit.
     #[arg(long)]
     list: bool,
@@ -111,10 +133,20 @@ pub fn run(args: &[String]) -> Result<(), String> {
         .filter(|f| a.only.is_empty() || a.only.iter().any(|o| o == f.id))
         .collect();
     let size = a.size();
+    let base = Mode::of(size);
+    if a.seeds == Some(0) {
+        return Err("--seeds 0: a point needs at least one seed".into());
+    }
+    let seeds = a.seeds.unwrap_or(base.seeds);
     let mode = Mode {
         base_seed: a.seed,
-        ..Mode::of(size)
+        seeds,
+        max_seeds: a.max_seeds.unwrap_or(base.max_seeds).max(seeds),
+        ..base
     };
+    if let Some(dir) = &a.export_sweep {
+        return export(&a, &figs, &mode, dir);
+    }
     let root = crate::out::workspace_root();
     let out = out_dir(&root, &a);
     if a.is_partial() {
@@ -149,7 +181,8 @@ pub fn run(args: &[String]) -> Result<(), String> {
                 }
             );
         })),
-        reuse_commit: (!a.resume).then(|| commit.clone()),
+        reuse_commit: (!a.resume && !a.store_only).then(|| commit.clone()),
+        store_only: a.store_only,
     };
     eprintln!(
         "validate: {} figures, mode {}, run store {}",
@@ -229,6 +262,62 @@ pub fn run(args: &[String]) -> Result<(), String> {
     if fail {
         std::process::exit(1);
     }
+    Ok(())
+}
+
+/// `--export-sweep DIR`: the first round's runs of `figs` that the store does not hold, as a
+/// sweep folder.
+fn export(
+    a: &Args,
+    figs: &[&tamis_validate::FigureSpec],
+    mode: &Mode,
+    dir: &Path,
+) -> Result<(), String> {
+    let store = a
+        .store
+        .as_ref()
+        .map(Store::open)
+        .transpose()
+        .map_err(|e| e.to_string())?;
+    let mut specs = Vec::new();
+    let mut held = 0usize;
+    for f in figs {
+        for s in (f.plan)(mode).runs() {
+            if store.as_ref().is_some_and(|st| st.load(&s.key()).is_some()) {
+                held += 1;
+            } else {
+                specs.push(s.clone());
+            }
+        }
+    }
+    let limits = tamis_cli::sweep::SweepLimits {
+        time: a.task_time.clone(),
+        mem: a.task_mem.clone(),
+        max_parallel: None,
+        partition: None,
+    };
+    let r = tamis_cli::sweep::export_runs(dir, &specs, &limits).map_err(|e| e.to_string())?;
+    println!(
+        "validate: {} figures, mode {}, {} seed(s) per point: {} distinct runs exported to {} \
+         ({} already in the store){}",
+        figs.len(),
+        mode.size.word(),
+        mode.seeds,
+        r.runs,
+        r.dir.display(),
+        held,
+        if r.unchanged {
+            "; the folder already held this export"
+        } else {
+            ""
+        }
+    );
+    println!(
+        "next: `tamis sweep slurm {0} --submit` (or `tamis sweep run {0} --local --jobs N`, or \
+         `tamis sweep parallel {0}`), then `cargo xtask validate --{1} --store {0}/store --resume`",
+        r.dir.display(),
+        mode.size.word()
+    );
     Ok(())
 }
 

@@ -408,6 +408,9 @@ pub struct RunEvent {
     pub wall_s: f64,
 }
 
+/// The progress callback of a [`Campaign`].
+pub type OnRun = Box<dyn Fn(&RunEvent) + Sync>;
+
 /// How runs are executed: the store (resume), workers, the commit recorded in each run.
 pub struct Campaign {
     /// Where results live (`None`: in memory only).
@@ -417,10 +420,12 @@ pub struct Campaign {
     /// Commit recorded in each new record.
     pub commit: String,
     /// Called after each finished run.
-    pub on_run: Option<Box<dyn Fn(&RunEvent) + Sync>>,
+    pub on_run: Option<OnRun>,
     /// Reuse only stored records made at this commit (`None`: any record of the same key,
     /// i.e. resume across commits).
     pub reuse_commit: Option<String>,
+    /// Run nothing: judge from the store only (a run not there is "not run").
+    pub store_only: bool,
 }
 
 impl Campaign {
@@ -432,6 +437,7 @@ impl Campaign {
             commit: "unknown".into(),
             on_run: None,
             reuse_commit: None,
+            store_only: false,
         }
     }
 
@@ -456,7 +462,9 @@ impl Campaign {
                 results.insert(r);
                 continue;
             }
-            todo.insert(k, s);
+            if !self.store_only {
+                todo.insert(k, s);
+            }
         }
         let mut todo: Vec<(RunKey, &RunSpec)> = todo.into_iter().collect();
         todo.sort_by(|a, b| b.1.cost().total_cmp(&a.1.cost()).then(a.0.cmp(&b.0)));
@@ -578,6 +586,7 @@ mod tests {
                 c2.fetch_add(1, Ordering::Relaxed);
             })),
             reuse_commit: Some("test".into()),
+            store_only: false,
         };
         let mut res = Results::default();
         camp.run(&specs, &mut res).unwrap();

@@ -3,7 +3,7 @@
 //!
 //! Common rules:
 //! - A series is a list of points `(x, y ± σ)`; σ is the standard error over seeds
-//!   ([`crate::observables::over_seeds`]). A point whose runs failed or whose observable could
+//!   ([`crate::observables::combine`]). A point whose runs failed or whose observable could
 //!   not be estimated stays in the series as a failure: any failed point makes the check
 //!   inconclusive, naming it. Points are never dropped silently.
 //! - No verdict on fewer than three points (four for a curvature test, eight for a piecewise

@@ -52,14 +52,12 @@ pub fn point(
 
 fn need<T>(v: Option<T>, what: &str, r: &RunRecord) -> Result<T, String> {
     v.ok_or_else(|| {
-        let why = r
-            .summary
+        r.summary
             .notes
             .iter()
             .find(|n| n.to_lowercase().contains(&what.to_lowercase()))
             .cloned()
-            .unwrap_or_else(|| format!("{what}: not estimated"));
-        why
+            .unwrap_or_else(|| format!("{what}: not estimated"))
     })
 }
 
