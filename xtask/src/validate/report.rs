@@ -136,7 +136,7 @@ pub fn render(h: &Header, figs: &[FigureResult], plots: &BTreeMap<&str, Vec<Stri
             seeds = if f.runs == 0 { 0 } else { f.seeds },
             r = f.runs,
             fr = f.failed_runs,
-            w = f.run_wall_s
+            w = f.run_wall_s + 0.0
         );
     }
     for f in figs {
