@@ -8,7 +8,7 @@ use std::path::Path;
 use std::time::{Duration, Instant};
 
 use assert_cmd::prelude::*;
-use common::{physics, rows, run_ok, small_scene, spawn_run, summary, tamis, write_scene};
+use common::{assert_same_run, rows, run_ok, small_scene, spawn_run, summary, tamis, write_scene};
 
 #[test]
 fn every_help_exits_zero() {
@@ -131,25 +131,6 @@ fn resumable(dir: &Path) -> std::path::PathBuf {
     s.outputs.checkpoint_interval = 0.05;
     s.outputs.vtk_interval = 0.1;
     write_scene(dir, "scene.toml", &s)
-}
-
-/// Every file the two folders share is identical, but for the summary's timings.
-fn assert_same_run(a: &Path, b: &Path) {
-    for f in [
-        "exits.csv",
-        "passages.csv",
-        "trapped.csv",
-        "moments.csv",
-        "energy.csv",
-        "particles.pvd",
-    ] {
-        let (x, y) = (
-            std::fs::read(a.join(f)).expect("first run's file"),
-            std::fs::read(b.join(f)).expect("second run's file"),
-        );
-        assert!(x == y, "{f} differs between the runs");
-    }
-    assert_eq!(physics(summary(a)), physics(summary(b)));
 }
 
 fn wait_for_checkpoint(dir: &Path, child: &mut std::process::Child) {

@@ -9,7 +9,7 @@ use std::path::Path;
 use std::process::Stdio;
 use std::time::{Duration, Instant};
 
-use common::{physics, small_scene, summary, write_scene};
+use common::{assert_same_run, small_scene, write_scene};
 use sweep::{ids, plan, tamis, tamis_ok};
 
 /// A soft-engine sweep of one run with a checkpoint every 0.05 s of simulated time.
@@ -88,21 +88,7 @@ fn a_killed_task_resumes_to_the_uninterrupted_result() {
     let again = tamis_ok(&[&"sweep", &"task", &cut, &"--index", &"0"]);
     assert!(again.contains("resumed from its checkpoint"), "{again}");
     let (a, b) = (whole.join("runs").join(&id).join("run"), rd.join("run"));
-    assert_eq!(physics(summary(&a)), physics(summary(&b)));
-    for f in [
-        "exits.csv",
-        "passages.csv",
-        "trapped.csv",
-        "moments.csv",
-        "energy.csv",
-        "particles.pvd",
-    ] {
-        let (x, y) = (
-            std::fs::read(a.join(f)).expect("uninterrupted file"),
-            std::fs::read(b.join(f)).expect("resumed file"),
-        );
-        assert!(x == y, "{f} differs from the uninterrupted run");
-    }
+    assert_same_run(&a, &b);
     assert_eq!(
         std::fs::read_to_string(rd.join("attempts.log"))
             .expect("attempts")

@@ -86,3 +86,22 @@ pub fn spawn_run(scene: &Path, out: &Path) -> std::process::Child {
         .spawn()
         .expect("tamis starts")
 }
+
+/// Every file the two folders share is identical, but for the summary's timings.
+pub fn assert_same_run(a: &Path, b: &Path) {
+    for f in [
+        "exits.csv",
+        "passages.csv",
+        "trapped.csv",
+        "moments.csv",
+        "energy.csv",
+        "particles.pvd",
+    ] {
+        let (x, y) = (
+            std::fs::read(a.join(f)).expect("first run's file"),
+            std::fs::read(b.join(f)).expect("second run's file"),
+        );
+        assert!(x == y, "{f} differs between the runs");
+    }
+    assert_eq!(physics(summary(a)), physics(summary(b)));
+}
