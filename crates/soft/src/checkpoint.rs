@@ -27,7 +27,7 @@ use crate::{ClassLaws, Engine, RunStats, SoftConfig, SoftError};
 /// `SoftConfig::track_dissipation`, and the law names in the engine kind. Version 5:
 /// the state parts replace the field-by-field snapshot; the observers' state is the standard
 /// recorder's.
-pub const VERSION: u32 = 6;
+pub const VERSION: u32 = 7;
 
 /// Which engine type wrote a snapshot; a restore into another type is refused.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

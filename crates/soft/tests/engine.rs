@@ -230,6 +230,81 @@ fn a_state_that_starts_in_contact_feels_its_contact_force_from_the_first_half_ki
     );
 }
 
+/// Two particles pressed together across the periodic boundary, whose unwrapped positions lie
+/// `periods` boxes apart, and the engine's first step on them.
+fn across_the_boundary(periods: f64) -> Result<FrictionEngine, tamis_soft::SoftError> {
+    let l = 3.0 * D;
+    let domain = Domain::laterally_periodic(l, l, 6.0 * D).unwrap();
+    let materials = MaterialTable::new(
+        vec![Material::glass(), Material::steel()],
+        PairProps::smooth(0.9),
+    )
+    .unwrap();
+    let delta = 1e-6;
+    let mut particles = Particles::new(true);
+    let z = 3.0 * D;
+    particles.push(
+        0,
+        DVec3::new(R - 0.5 * delta, 0.5 * l, z),
+        DVec3::ZERO,
+        R,
+        mass(),
+        1,
+    );
+    let x1 = l - R + 0.5 * delta + periods * l;
+    particles.push(1, DVec3::new(x1, 0.5 * l, z), DVec3::ZERO, R, mass(), 1);
+    let system = System {
+        domain,
+        materials,
+        bed: Bed::new(),
+        particles,
+        time: 0.0,
+    };
+    let mut e = FrictionEngine::new(
+        system,
+        friction_laws(),
+        VelocityVerlet::<HalfStep, true>::new(),
+        Method::DEFAULT,
+        cfg(1),
+    )?;
+    e.step()?;
+    Ok(e)
+}
+
+#[test]
+fn neighbours_many_periods_apart_in_unwrapped_coordinates_still_collide() {
+    // Frictionless grains skate sideways for seconds: a pair 5 periods apart in unwrapped
+    // coordinates is an ordinary contact through the boundary.
+    let e = across_the_boundary(5.0).expect("a pair 5 periods apart is in range");
+    let v = e.velocities();
+    let (i0, i1) = (
+        e.ids().iter().position(|&i| i == 0).unwrap(),
+        e.ids().iter().position(|&i| i == 1).unwrap(),
+    );
+    assert!(
+        v[i0].x > 0.0 && v[i1].x < 0.0,
+        "no push apart: {:?} {:?}",
+        v[i0],
+        v[i1]
+    );
+    assert!(
+        (v[i0].x + v[i1].x).abs() < 1e-12 * v[i0].x.abs(),
+        "momentum: {v:?}"
+    );
+    // Beyond the table's range the step fails with the pair named, never a wrong shift.
+    let far = f64::from(tamis_soft::SHIFT_RANGE + 2);
+    match across_the_boundary(far) {
+        Err(e) => {
+            let m = e.to_string();
+            assert!(
+                m.contains("periods apart") && m.contains("id 0") || m.contains("id 1"),
+                "{m}"
+            );
+        }
+        Ok(_) => panic!("a pair {far} periods apart was accepted"),
+    }
+}
+
 /// Three grains in a triangle whose hole is narrower than a particle, in a periodic 3 D × 3 D
 /// box: particle 0 is dropped onto the hole and wedges there; particle 1 falls beside the
 /// triangle, through the open box, and exits.

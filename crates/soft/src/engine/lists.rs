@@ -24,8 +24,11 @@ pub const RESORT_EVERY_EXACT: u64 = 1000;
 
 /// Periodic shifts of particle pairs are stored as a code into a table of
 /// (2 SHIFT_RANGE + 1)² lateral multiples of the box: unwrapped neighbours more than
-/// SHIFT_RANGE periods apart are reported as an error, never silently mishandled.
-pub const SHIFT_RANGE: i32 = 3;
+/// SHIFT_RANGE periods apart are reported as an error, never silently mishandled. Particles
+/// that slide or bounce sideways for seconds (frictionless runs) drift apart by several
+/// periods; 64 periods is metres of relative travel in a centimetre box, and the 400 kB table
+/// is touched only at the few codes in use.
+pub const SHIFT_RANGE: i32 = 64;
 pub(crate) const SHIFT_SIDE: i32 = 2 * SHIFT_RANGE + 1;
 
 /// A contact-list entry against a bed grain: its (periodic-image) centre and radius, and the
