@@ -51,7 +51,7 @@ struct Args {
     /// Reuse every stored run of the same scene, whatever commit made it.
     #[arg(long)]
     resume: bool,
-    /// Run store folder (default: target/xtask/validate/<mode>/runs).
+    /// Run store folder (default: `target/xtask/validate/<mode>/runs`).
     #[arg(long)]
     store: Option<PathBuf>,
     /// First seed of every point.
