@@ -68,7 +68,7 @@ fn assert_matches(name: &str, b: &BuiltScene, want: Fingerprint) {
 const DEFAULT: Fingerprint = (
     14000057533076871053,
     "RunChoice { laws: LawChoice { normal: LsdNoAttraction, tangential: CundallStrack }, scheme: VelocityVerletHalf, rotation: None, particle_contacts: true, search: \"cell-verlet-strict\", pg: PairParams { k_n: 200000.0, e_n: 0.84, k_t: None, mu: 0.3, m_ij: 1.6728352561834775e-5 }, pp: PairParams { k_n: 500000.0, e_n: 0.99, k_t: None, mu: 0.3, m_ij: 8.364176280917387e-6 }, conventions: Conventions { lever_arm: Radius, spring: Rotate } }",
-    "SoftConfig { dt: 1.2849276702819414e-7, skin: 0.0004, observers: ObserverConfig { sample_interval: 0.01, passage_z: Some(0.19160316584237264), exit_floor_z: 0.0 }, stop: StopRule { time_cap: 30.0, rest_speed: 0.001, rest_time: 0.5 }, threads: 1, rest_check_interval: 0.001, rest_radius: 0.00800483809889309, gravity: DVec3(0.0, 0.0, -9.81), track_dissipation: false }",
+    "SoftConfig { dt: 1.2849276702819414e-7, skin: 0.0004, observers: ObserverConfig { sample_interval: 0.01, passage_z: Some(0.19160316584237264), exit_floor_z: 0.0 }, stop: StopRule { time_cap: 30.0, rest_speed: 0.001, rest_time: 0.5 }, threads: 1, rest_check_interval: 0.001, rest_radius: 0.00800483809889309, gravity: DVec3(0.0, 0.0, -9.81), track_dissipation: false, stepping: Plain }",
     [
         4533702499711162504,
         4580271696400978953,
@@ -82,7 +82,7 @@ const DEFAULT: Fingerprint = (
 const SMALL: Fingerprint = (
     7981662038999671931,
     "RunChoice { laws: LawChoice { normal: LsdNoAttraction, tangential: CundallStrack }, scheme: VelocityVerletHalf, rotation: None, particle_contacts: true, search: \"cell-verlet-strict\", pg: PairParams { k_n: 200000.0, e_n: 0.84, k_t: None, mu: 0.3, m_ij: 1.6728352561834927e-5 }, pp: PairParams { k_n: 500000.0, e_n: 0.99, k_t: None, mu: 0.3, m_ij: 8.364176280917464e-6 }, conventions: Conventions { lever_arm: Radius, spring: Rotate } }",
-    "SoftConfig { dt: 1.2849276702819475e-7, skin: 0.0004, observers: ObserverConfig { sample_interval: 0.01, passage_z: Some(0.015100309056497126), exit_floor_z: 0.0 }, stop: StopRule { time_cap: 30.0, rest_speed: 0.001, rest_time: 0.5 }, threads: 1, rest_check_interval: 0.001, rest_radius: 0.007976705221286842, gravity: DVec3(0.0, 0.0, -9.81), track_dissipation: false }",
+    "SoftConfig { dt: 1.2849276702819475e-7, skin: 0.0004, observers: ObserverConfig { sample_interval: 0.01, passage_z: Some(0.015100309056497126), exit_floor_z: 0.0 }, stop: StopRule { time_cap: 30.0, rest_speed: 0.001, rest_time: 0.5 }, threads: 1, rest_check_interval: 0.001, rest_radius: 0.007976705221286842, gravity: DVec3(0.0, 0.0, -9.81), track_dissipation: false, stepping: Plain }",
     [
         4533702499711162539,
         4580255478901189595,
@@ -96,7 +96,7 @@ const SMALL: Fingerprint = (
 const TWO_BLOBS: Fingerprint = (
     4764865963349003235,
     "RunChoice { laws: LawChoice { normal: LsdNoAttraction, tangential: Frictionless }, scheme: VelocityVerletHalf, rotation: None, particle_contacts: true, search: \"cell-verlet-strict\", pg: PairParams { k_n: 200000.0, e_n: 0.84, k_t: None, mu: 0.3, m_ij: 1.1496439826446237e-5 }, pp: PairParams { k_n: 500000.0, e_n: 0.99, k_t: None, mu: 0.3, m_ij: 5.748219913223119e-6 }, conventions: Conventions { lever_arm: Radius, spring: Rotate } }",
-    "SoftConfig { dt: 1e-7, skin: 0.0002666666666666667, observers: ObserverConfig { sample_interval: 0.01, passage_z: Some(0.015100309056497126), exit_floor_z: 0.0 }, stop: StopRule { time_cap: 30.0, rest_speed: 0.001, rest_time: 0.5 }, threads: 1, rest_check_interval: 0.001, rest_radius: 0.007976705221286842, gravity: DVec3(0.0, 0.0, -9.81), track_dissipation: false }",
+    "SoftConfig { dt: 1e-7, skin: 0.0002666666666666667, observers: ObserverConfig { sample_interval: 0.01, passage_z: Some(0.015100309056497126), exit_floor_z: 0.0 }, stop: StopRule { time_cap: 30.0, rest_speed: 0.001, rest_time: 0.5 }, threads: 1, rest_check_interval: 0.001, rest_radius: 0.007976705221286842, gravity: DVec3(0.0, 0.0, -9.81), track_dissipation: false, stepping: Plain }",
     [
         4532405494449258018,
         4580255478901189595,

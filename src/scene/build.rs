@@ -889,6 +889,7 @@ impl Scene {
             // The energy ledger costs ~7 % of a step: on only when an output asks for it
             // (`tamis run` with `outputs.energy_interval`).
             track_dissipation: false,
+            stepping: self.stepping,
         };
         // The engine's own check, in case it asks more than the scene's checks above.
         config

@@ -137,6 +137,10 @@ pub fn key_docs() -> Vec<KeyDoc> {
             format!("soft engine's integrator: {schemes} (Lominé 2007 §3.5.3)"),
         ),
         k(
+            "stepping",
+            "soft engine's stepping: \"plain\" (every particle at every step) or \"multirate\" (particles in free flight held as their exact parabola, stepped again one step before they can touch anything; same results to round-off)",
+        ),
+        k(
             "search",
             format!("neighbour search: {searches} (Lominé 2007 §3.6)"),
         ),

@@ -301,6 +301,10 @@ pub struct Scene {
     pub effects: Effects,
     /// Integrator (soft engine; one of `tamis_soft::registry::SCHEMES`).
     pub integrator: Scheme,
+    /// Soft engine's stepping: every particle at every step, or free flights as parabolas
+    /// ([`tamis_soft::Stepping`]).
+    #[serde(default)]
+    pub stepping: tamis_soft::Stepping,
     /// Neighbour-search method (a `tamis_broadphase::Method` key).
     pub search: String,
     /// Time step, s (`None`: t_c/`dt_divisor` of the stiffest pair, Lominé 2007 §3.5.3).
@@ -469,6 +473,7 @@ impl Scene {
                 particle_contacts: true,
             },
             integrator: Scheme::VelocityVerletHalf,
+            stepping: tamis_soft::Stepping::Plain,
             search: tamis_broadphase::Method::DEFAULT.key().to_string(),
             dt: None,
             dt_divisor: 100.0,

@@ -437,15 +437,19 @@ impl<'a> Ctx<'a> {
         }
         if t >= self.outputs.snapshot_due() {
             let domain = &self.built.system.domain;
-            let pos: Vec<_> = eng.positions().iter().map(|&p| domain.wrap(p)).collect();
-            let contacts = eng.contact_counts();
+            // Every particle: the stepped ones, then those in free flight (multi-rate stepping),
+            // which touch nothing.
+            let all = eng.snapshot();
+            let pos: Vec<_> = all.pos.iter().map(|&p| domain.wrap(p)).collect();
+            let mut contacts = eng.contact_counts();
+            contacts.resize(all.len(), 0);
             self.outputs.write_snapshot(&Snapshot {
                 time: t,
-                ids: eng.ids(),
+                ids: &all.id,
                 pos: &pos,
-                vel: eng.velocities(),
-                omega: eng.omegas(),
-                radius: eng.radii(),
+                vel: &all.vel,
+                omega: all.omega.as_deref().unwrap_or(&[]),
+                radius: &all.radius,
                 contacts: &contacts,
             })?;
         }

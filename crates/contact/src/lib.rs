@@ -201,6 +201,12 @@ pub trait TangentialLaw: Copy + core::fmt::Debug + Send + Sync + 'static {
         history: &mut Self::History,
     ) -> DVec3;
 
+    /// The history of the same contact seen from the partner: the roles of i and j swapped
+    /// (the spring of i relative to j becomes that of j relative to i). An engine that files a
+    /// pair under one particle and later under the other (after a re-numbering) hands the
+    /// history over with this, so the force on each particle is unchanged.
+    fn swapped(history: Self::History) -> Self::History;
+
     /// Elastic energy stored in the contact's tangential spring (J), for energy budgets: for
     /// [`CundallStrack`] ½ k_t |φ|² with φ the spring of (3.39). The default, for laws that
     /// store no spring, is 0; a budget then counts all the work of F_t as dissipated.
@@ -232,6 +238,17 @@ impl<N: NormalLaw, T: TangentialLaw> Clone for ContactHistory<N, T> {
     }
 }
 impl<N: NormalLaw, T: TangentialLaw> Copy for ContactHistory<N, T> {}
+
+impl<N: NormalLaw, T: TangentialLaw> ContactHistory<N, T> {
+    /// The history seen from the partner ([`TangentialLaw::swapped`]; the normal slots' states
+    /// — overlaps, loads — do not depend on which particle is i).
+    pub fn swapped(self) -> Self {
+        Self {
+            normal: self.normal,
+            tangential: T::swapped(self.tangential),
+        }
+    }
+}
 impl<N: NormalLaw, T: TangentialLaw> Default for ContactHistory<N, T> {
     fn default() -> Self {
         Self {

@@ -224,6 +224,25 @@ impl<const K: usize, const ROT: bool> Integrator for Gear<K, ROT> {
         self.q.len()
     }
 
+    fn in_free_flight(&self, i: usize, gravity: DVec3, omega: DVec3) -> bool {
+        // The prediction of a parabola has q_2 = g dt²/2 and zero higher derivatives; after a
+        // contact the corrector leaves transients that decay geometrically. Below 1e-12 of
+        // the parabola's own terms, dropping them changes positions by less than round-off.
+        let s2 = 0.5 * self.scale * self.scale;
+        let tol = 1e-12 * (gravity * s2).length();
+        let h = &self.q[i];
+        if (h[0] - gravity * s2).length() > tol || h[1..K - 2].iter().any(|d| d.length() > tol) {
+            return false;
+        }
+        if ROT {
+            let tol_r = 1e-12 * omega.length() * self.scale;
+            if self.qr[i][..K - 2].iter().any(|d| d.length() > tol_r) {
+                return false;
+            }
+        }
+        true
+    }
+
     fn push(&mut self, acc0: DVec3, alpha0: DVec3) {
         let s2 = 0.5 * self.scale * self.scale;
         self.q

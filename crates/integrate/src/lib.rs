@@ -246,6 +246,20 @@ pub trait Integrator: Clone + Send {
     /// otherwise) are the accelerations evaluated at the predicted state; afterwards `st` holds
     /// the state at `t + dt`.
     fn correct(&mut self, st: &mut State<'_>, acc: &[DVec3], alpha: &[DVec3], dt: f64);
+
+    /// Whether particle `i`, from now on under the constant acceleration `gravity` alone (no
+    /// torque), steps along the closed-form parabola of its current position and velocity,
+    /// with constant angular velocity `omega`, to round-off. An engine may then hold the
+    /// particle as that parabola and later hand it back with `push(gravity, 0)`; the trajectory
+    /// is the one the scheme would have stepped (multi-rate stepping, `tamis-soft`).
+    ///
+    /// Velocity Verlet is exact on a parabola once its stored acceleration is `gravity`; Gear
+    /// once its higher derivatives have decayed below 1e-12 of the parabola's; Störmer keeps
+    /// a lagging velocity estimate and answers no (the default: the particle stays stepped).
+    fn in_free_flight(&self, i: usize, gravity: DVec3, omega: DVec3) -> bool {
+        let _ = (i, gravity, omega);
+        false
+    }
 }
 
 /// Runtime choice of scheme, for scene descriptions and reports; matched once at the top of a

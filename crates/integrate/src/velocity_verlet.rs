@@ -102,6 +102,12 @@ impl<E: VelocityEstimate, const ROT: bool> Integrator for VelocityVerlet<E, ROT>
         self.acc.len()
     }
 
+    fn in_free_flight(&self, i: usize, gravity: DVec3, _omega: DVec3) -> bool {
+        // a(t) = g makes the next half-kick and drift those of the parabola; with α = 0 the
+        // spin stays constant.
+        self.acc[i] == gravity && (!ROT || self.alpha[i] == DVec3::ZERO)
+    }
+
     fn push(&mut self, acc0: DVec3, alpha0: DVec3) {
         self.acc.push(acc0);
         if ROT {

@@ -19,6 +19,7 @@ use tamis_core::{Bed, Domain, MaterialTable};
 use tamis_integrate::Integrator;
 
 use crate::engine::lists::ContactLists;
+use crate::engine::multirate::FreeSet;
 use crate::engine::state::{Clock, Columns, Ledger, Watch};
 use crate::{ClassLaws, Engine, RunStats, SoftConfig, SoftError};
 
@@ -27,7 +28,7 @@ use crate::{ClassLaws, Engine, RunStats, SoftConfig, SoftError};
 /// `SoftConfig::track_dissipation`, and the law names in the engine kind. Version 5:
 /// the state parts replace the field-by-field snapshot; the observers' state is the standard
 /// recorder's.
-pub const VERSION: u32 = 7;
+pub const VERSION: u32 = 8;
 
 /// Which engine type wrote a snapshot; a restore into another type is refused.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -67,6 +68,7 @@ struct Snapshot<H, S> {
     clock: Clock,
     stats: RunStats,
     ledger: Ledger,
+    free: FreeSet,
 }
 
 impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T, I, PP> {
@@ -101,6 +103,7 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
             clock: &'a Clock,
             stats: &'a RunStats,
             ledger: &'a Ledger,
+            free: &'a FreeSet,
         }
         let s = SnapshotRef::<ContactHistory<N, T>, I::Saved> {
             kind: Self::kind(),
@@ -115,6 +118,7 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
             clock: &self.clock,
             stats: &self.stats,
             ledger: &self.ledger,
+            free: &self.free,
         };
         Ok(tamis_core::encode(&s)?)
     }
@@ -184,6 +188,13 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
         e.clock = s.clock;
         e.stats = s.stats;
         e.ledger = s.ledger;
+        if !s.free.grains.is_empty() && e.mr.is_none() {
+            return Err(SoftError::Core(tamis_core::CoreError::Codec(
+                "inconsistent checkpoint: free particles without multi-rate stepping".into(),
+            )));
+        }
+        e.free = s.free;
+        e.refile_free();
         e.resync_search()?;
         Ok(e)
     }
@@ -238,6 +249,7 @@ fn check_shape<H, const PP: bool>(
         watch.passed.len(),
         watch.rest_since.len(),
         watch.rest_ref.len(),
+        watch.try_free.len(),
     ];
     if columns.iter().any(|&l| l != n) || cols.omega.len() != spin || cols.alpha.len() != spin {
         return bad("particle columns of different lengths");

@@ -8,6 +8,30 @@ use crate::SoftError;
 /// The most worker threads a run may ask for ([`SoftConfig::validate`]).
 pub const MAX_THREADS: usize = 1024;
 
+/// How the mobile particles are advanced.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Stepping {
+    /// Every particle is stepped by the integrator at every step (thesis §3.5.3).
+    #[default]
+    Plain,
+    /// Particles in or near contact are stepped as in [`Stepping::Plain`]; a particle in free
+    /// flight under gravity is held as its closed-form parabola (exact for the integrators
+    /// that [`tamis_integrate::Integrator::in_free_flight`] admits) and stepped again one step
+    /// before it can first touch anything (`engine/multirate.rs`).
+    Multirate,
+}
+
+impl Stepping {
+    /// The scene-file name ("plain", "multirate").
+    pub fn name(self) -> &'static str {
+        match self {
+            Stepping::Plain => "plain",
+            Stepping::Multirate => "multirate",
+        }
+    }
+}
+
 /// Settings of one run.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct SoftConfig {
@@ -41,12 +65,16 @@ pub struct SoftConfig {
     /// trajectory.
     #[serde(default)]
     pub track_dissipation: bool,
+    /// Plain or multi-rate stepping ([`Stepping`]); the results agree to round-off in free
+    /// flight and contact for contact (crates/soft/tests/multirate.rs).
+    #[serde(default)]
+    pub stepping: Stepping,
 }
 
 impl SoftConfig {
     /// Settings with time step `dt` (s) and skin `skin` (m), default observers and stop rule,
     /// one thread, rest checks every 1 ms, confinement radius 8 mm (D/2 of the thesis's bed),
-    /// standard gravity along −z, no dissipation bookkeeping.
+    /// standard gravity along −z, no dissipation bookkeeping, plain stepping.
     pub fn new(dt: f64, skin: f64) -> Self {
         Self {
             dt,
@@ -58,6 +86,7 @@ impl SoftConfig {
             rest_radius: 8e-3,
             gravity: tamis_core::GRAVITY,
             track_dissipation: false,
+            stepping: Stepping::Plain,
         }
     }
 

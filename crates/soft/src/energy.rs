@@ -116,6 +116,13 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
             kinetic += k;
             potential += p;
         }
+        self.for_each_free(|g, x, v| {
+            kinetic += 0.5 * g.mass * v.length_squared();
+            if I::ROTATION {
+                kinetic += 0.2 * g.mass * g.radius * g.radius * g.omega.length_squared();
+            }
+            potential -= g.mass * self.cfg.gravity.dot(x);
+        });
         let mut elastic = 0.0;
         self.for_each_touching(|t| {
             elastic += match t {

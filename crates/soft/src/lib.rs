@@ -27,7 +27,7 @@ pub mod error;
 pub mod outcome;
 pub mod registry;
 
-pub use config::SoftConfig;
+pub use config::{SoftConfig, Stepping};
 pub use energy::Energy;
 pub use engine::{ClassLaws, Engine, SHIFT_RANGE};
 pub use error::SoftError;

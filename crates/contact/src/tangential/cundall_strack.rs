@@ -95,6 +95,11 @@ impl TangentialLaw for CundallStrack {
         }
     }
 
+    /// −φ: the elongation of j relative to i.
+    fn swapped(spring: DVec3) -> DVec3 {
+        -spring
+    }
+
     /// ½ k_t |φ|², J (the viscous part ν_t V^t stores nothing).
     #[inline]
     fn elastic_energy(&self, spring: &DVec3) -> f64 {

@@ -18,4 +18,6 @@ impl TangentialLaw for Frictionless {
     fn force(&self, _: f64, _: DVec3, _: DVec3, _: f64, _: &Effective, _: &mut ()) -> DVec3 {
         DVec3::ZERO
     }
+
+    fn swapped(_history: ()) {}
 }

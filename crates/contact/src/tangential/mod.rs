@@ -25,6 +25,8 @@ macro_rules! history_free_law {
             ) -> DVec3 {
                 self.slip_force(f_n, v_t)
             }
+
+            fn swapped(_history: ()) {}
         }
     };
 }

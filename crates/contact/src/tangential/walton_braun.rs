@@ -145,6 +145,13 @@ impl TangentialLaw for WaltonBraunTangential {
         h.load_at_reversal = at_rev;
         -load * axis
     }
+
+    /// The slip axis reversed: the force on j is +load·axis, so seen from j the same load acts
+    /// along −axis; loads, the reversal load and the slip direction along the axis are kept.
+    fn swapped(mut h: WaltonBraunTangentialHistory) -> WaltonBraunTangentialHistory {
+        h.axis = -h.axis;
+        h
+    }
 }
 
 #[cfg(test)]

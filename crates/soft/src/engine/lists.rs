@@ -306,10 +306,11 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
                     }
                     let me = id[i];
                     let hist = if has_history {
-                        old_pp
-                            .get(&(me.min(key), me.max(key)))
-                            .copied()
-                            .unwrap_or(fresh)
+                        match old_pp.get(&(me.min(key), me.max(key))) {
+                            Some(&h) if me < key => h,
+                            Some(&h) => h.swapped(),
+                            None => fresh,
+                        }
                     } else {
                         fresh
                     };
@@ -335,7 +336,9 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
     }
 
     /// The contacts in progress (non-default history) of the current lists, by (particle id,
-    /// grain) and (lower id, higher id); empty maps for laws without history.
+    /// grain) and (lower id, higher id), a pair's history as seen from its lower id (the list
+    /// files it under the lower *index*, which a re-sort or a particle leaving may swap); empty
+    /// maps for laws without history.
     #[allow(clippy::type_complexity)]
     fn histories_in_progress(
         &self,
@@ -360,7 +363,10 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
                 for e in l.pp_start[k] as usize..l.pp_start[k + 1] as usize {
                     if l.pp[e].hist != fresh {
                         let other = l.pp_key[e];
-                        old_pp.insert((owner.min(other), owner.max(other)), l.pp[e].hist);
+                        // Kept as seen from the lower id, whichever particle filed it.
+                        let h = l.pp[e].hist;
+                        let h = if owner < other { h } else { h.swapped() };
+                        old_pp.insert((owner.min(other), owner.max(other)), h);
                     }
                 }
             }

@@ -23,6 +23,7 @@
 
 mod forces;
 pub(crate) mod lists;
+pub(crate) mod multirate;
 mod observe;
 pub(crate) mod state;
 
@@ -36,11 +37,13 @@ use tamis_integrate::{Integrator, State};
 
 pub use forces::CHUNK;
 pub use lists::{RESORT_EVERY, RESORT_EVERY_EXACT, SHIFT_RANGE};
+pub use multirate::{MIN_FLIGHT, MultirateStats, RETRY_AFTER};
 
 use self::forces::with_warm;
 use self::lists::ContactLists;
+use self::multirate::{FreeSet, MrCtx};
 use self::state::{Clock, Columns, Ledger, Watch};
-use crate::{RunStats, SoftConfig, SoftError, SoftOutcome, StopReason};
+use crate::{RunStats, SoftConfig, SoftError, SoftOutcome, Stepping, StopReason};
 
 /// The pair laws of the two contact classes (thesis §3.5.3: k_npg, e_pg and k_npp, e_pp).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -83,6 +86,10 @@ pub struct Engine<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool>
     /// Energy dissipated by the contacts and carried out by exits so far (with
     /// `cfg.track_dissipation`).
     pub(crate) ledger: Ledger,
+    /// The particles held as parabolas (multi-rate stepping; empty with plain stepping).
+    pub(crate) free: FreeSet,
+    /// What multi-rate stepping derives from the scene (`None` with plain stepping).
+    pub(crate) mr: Option<Box<MrCtx>>,
     pool: Option<rayon::ThreadPool>,
     /// Whether the current call runs on the pool's own threads ([`Engine::run_steps`]).
     in_pool: bool,
@@ -157,9 +164,20 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
                 .collect(),
             rest_since: vec![f64::NAN; n],
             rest_ref: cols.pos.clone(),
+            try_free: vec![0; n],
             next_rest: time + cfg.rest_check_interval,
             all_at_rest: false,
             recorder: tamis_core::Recorder::new(n, time, cfg.observers.sample_interval),
+        };
+        let mr = match cfg.stepping {
+            Stepping::Plain => None,
+            Stepping::Multirate => Some(Box::new(MrCtx::new(
+                &domain,
+                &bed.pos,
+                &bed.radius,
+                if rmax_p > 0.0 { rmax_p } else { cfg.skin },
+                cfg.skin,
+            )?)),
         };
         let mut e = Self {
             laws,
@@ -177,6 +195,8 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
             clock: Clock { t0: time, step: 0 },
             stats: RunStats::default(),
             ledger: Ledger::default(),
+            free: FreeSet::default(),
+            mr,
             cfg,
             pool,
             in_pool: false,
@@ -216,14 +236,39 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
         self.clock.step
     }
 
-    /// Mobile particles still integrated.
+    /// Mobile particles still in the box (stepped and, with multi-rate stepping, free).
     pub fn len(&self) -> usize {
-        self.cols.len()
+        self.cols.len() + self.free.live
     }
 
     /// Whether every particle has left.
     pub fn is_empty(&self) -> bool {
-        self.cols.pos.is_empty()
+        self.len() == 0
+    }
+
+    /// Particles stepped by the integrator now (all of them with plain stepping; the accessors
+    /// [`Self::positions`], [`Self::velocities`], [`Self::omegas`] and [`Self::ids`] show these,
+    /// [`Self::snapshot`] shows every particle).
+    pub fn stepped_len(&self) -> usize {
+        self.cols.len()
+    }
+
+    /// Every particle still in the box at the current step, stepped ones first (in the
+    /// engine's order), then the free ones evaluated on their parabolas.
+    pub fn snapshot(&self) -> tamis_core::Particles {
+        let mut p = self.cols.clone().into_particles(I::ROTATION);
+        self.for_each_free(|g, x, v| {
+            p.id.push(g.id);
+            p.pos.push(x);
+            p.vel.push(v);
+            if let Some(w) = p.omega.as_mut() {
+                w.push(g.omega);
+            }
+            p.radius.push(g.radius);
+            p.mass.push(g.mass);
+            p.material.push(g.material);
+        });
+        p
     }
 
     /// What the standard recorder saw so far.
@@ -236,7 +281,7 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
         &self.stats
     }
 
-    /// Current positions of the mobile particles (unwrapped), m.
+    /// Current positions of the stepped particles (unwrapped), m.
     pub fn positions(&self) -> &[DVec3] {
         &self.cols.pos
     }
@@ -338,7 +383,7 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
 
     /// Whether the stop rule is met now.
     pub fn stop_reason(&self) -> Option<StopReason> {
-        if self.cols.pos.is_empty() {
+        if self.is_empty() {
             Some(StopReason::AllExited)
         } else if self.watch.all_at_rest {
             Some(StopReason::RestTrapped)
@@ -446,10 +491,11 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
     ) -> Result<SoftOutcome, SoftError> {
         let time = self.time();
         self.record_trapped(obs);
+        let particles = self.snapshot();
+        let present = self.len();
         let observations = self.watch.recorder.into_observations();
-        let inside = self.cols.len() - observations.trapped.len();
+        let inside = present - observations.trapped.len();
         observations.check_accounting(inside)?;
-        let particles = self.cols.into_particles(I::ROTATION);
         Ok(SoftOutcome {
             observations,
             stop,

@@ -62,6 +62,9 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
         if exited {
             self.lists.valid = false;
         }
+        if self.mr.is_some() {
+            self.multirate_pass(obs);
+        }
         self.sample_due(obs);
         if time >= self.watch.next_rest {
             self.rest_check(time);
@@ -76,13 +79,21 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
         if !(rec_due || obs_due) {
             return;
         }
-        let c = &self.cols;
+        // With free particles, the view holds the stepped ones then the free ones at the step.
+        let all;
+        let c = if self.free.live > 0 {
+            all = self.snapshot();
+            (&all.id, &all.pos, &all.vel, &all.radius)
+        } else {
+            let c = &self.cols;
+            (&c.id, &c.pos, &c.vel, &c.radius)
+        };
         let view = View {
             time,
-            id: &c.id,
-            pos: &c.pos,
-            vel: &c.vel,
-            radius: &c.radius,
+            id: c.0,
+            pos: c.1,
+            vel: c.2,
+            radius: c.3,
             resting: &[],
         };
         if rec_due {
@@ -98,10 +109,10 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
     /// tangential springs); a grain crossing a pore or bouncing does not stay confined.
     /// Leaving the ball re-anchors at the current position.
     fn rest_check(&mut self, time: f64) {
+        let mut all = !self.is_empty();
         let w = &mut self.watch;
         w.next_rest = time + self.cfg.rest_check_interval;
         let reach = self.cfg.rest_radius;
-        let mut all = !self.cols.pos.is_empty();
         for i in 0..self.cols.len() {
             let moved = (self.cols.pos[i] - w.rest_ref[i]).length_squared();
             if moved > reach * reach || moved.is_nan() || w.rest_since[i].is_nan() {
@@ -110,7 +121,10 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
             }
             all &= time - w.rest_since[i] >= self.cfg.stop.rest_time;
         }
-        w.all_at_rest = all;
+        if self.free.live > 0 {
+            all &= self.rest_check_free(time);
+        }
+        self.watch.all_at_rest = all;
     }
 
     /// Records the particles that meet the trapping rule now (at the end of a run).
@@ -128,10 +142,24 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
                 obs.trapped(&rec);
             }
         }
+        let mut free = Vec::new();
+        self.for_each_free(|g, p, _| {
+            if !g.rest_since.is_nan() && time - g.rest_since >= self.cfg.stop.rest_time {
+                free.push(TrappedRecord {
+                    id: g.id,
+                    position: p,
+                    since: g.rest_since,
+                });
+            }
+        });
+        for rec in free {
+            self.watch.recorder.trapped(&rec);
+            obs.trapped(&rec);
+        }
     }
 
     /// Removes particle `i` from every column (swap-remove: the last particle takes its index).
-    fn remove(&mut self, i: usize) {
+    pub(crate) fn remove(&mut self, i: usize) {
         self.cols.swap_remove(i, I::ROTATION);
         self.watch.swap_remove(i);
         self.lists.ref_pos.swap_remove(i);

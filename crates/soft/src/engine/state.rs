@@ -118,6 +118,9 @@ pub(crate) struct Watch {
     pub(crate) all_at_rest: bool,
     /// Exits, passages, trapped particles and moment samples.
     pub(crate) recorder: Recorder,
+    /// Per particle: the first step at which multi-rate stepping may try to let it go free
+    /// (unused with plain stepping).
+    pub(crate) try_free: Vec<u64>,
 }
 
 impl Watch {
@@ -125,12 +128,14 @@ impl Watch {
         self.passed.swap_remove(i);
         self.rest_since.swap_remove(i);
         self.rest_ref.swap_remove(i);
+        self.try_free.swap_remove(i);
     }
 
     pub(crate) fn permute(&mut self, order: &[usize]) {
         self.passed = permuted(&self.passed, order);
         self.rest_since = permuted(&self.rest_since, order);
         self.rest_ref = permuted(&self.rest_ref, order);
+        self.try_free = permuted(&self.try_free, order);
     }
 }
 

@@ -1,0 +1,802 @@
+//! Multi-rate stepping ([`Stepping::Multirate`](crate::Stepping::Multirate)): a particle in
+//! free flight is held as its closed-form parabola and stepped again one step before it can
+//! first touch anything.
+//!
+//! Under constant gravity velocity Verlet is exact on a parabola, so a particle with no
+//! contact steps x₀ + v₀τ + ½gτ², v₀ + gτ (τ = (k − k₀) dt) up to round-off: plain stepping
+//! computes the same numbers, one step at a time. The engine keeps one integer clock; particles
+//! in or near contact stay in the columns and are stepped by the unchanged force kernel and
+//! integrator; the others live in a [`FreeSet`], each with a **certificate**: the first step at
+//! which it could come within `r + R + m` of a bed grain (the quartic (3.13) of the thesis's
+//! §3.4.4, solved by the event engine's predictor), of another free particle (their relative
+//! motion is straight, (3.12)), the step it crosses the first-passage plane or the exit plane,
+//! and the end of the window over which its swept box was filed (a travel of
+//! [`MrCtx::travel`]). Each certificate is one entry of a calendar by step.
+//!
+//! - **Onset as in plain stepping.** A contact starts at the first grid step with overlap, as
+//!   in plain stepping (a graze between two grid points is missed by both alike): a certificate
+//!   root τ at distance `r + R + m` is strictly before that step, so the particle is back in the
+//!   columns at step ⌊τ/dt⌋ and its first force point is no later than the first overlap.
+//! - **Free near stepped.** Every step, each stepped particle looks up the swept boxes of the
+//!   free ones within `r + skin/2 + m/2` (it moves far less than skin/2 in a step, the
+//!   Verlet-list rule's own assumption) and wakes them.
+//! - **Going free.** A stepped particle goes free only when the integrator says its flight is
+//!   the parabola ([`Integrator::in_free_flight`]: no force but gravity at the last step), no
+//!   bed grain or stepped particle of its lists is within `r + R + m` (the lists are current,
+//!   so no unlisted one is either), no stepped particle's reach covers its new box, and its
+//!   certificate leaves it at least [`MIN_FLIGHT`] steps of flight. A contact's history is then
+//!   default already (it is reset at the first step without overlap).
+//! - **Observers** see the same state: passages and exits at the grid step where the parabola
+//!   evaluated there crosses the plane; samples, rest checks and the end-of-run records evaluate
+//!   the parabolas at the step.
+//! - **Determinism.** Everything here runs sequentially in calendar order and activations are
+//!   applied in id order, so results do not depend on the thread count, and the free set is part
+//!   of the checkpoint.
+
+use std::collections::BTreeSet;
+
+use serde::{Deserialize, Serialize};
+use tamis_broadphase::{BedIndex, Grid};
+use tamis_contact::{NormalLaw, TangentialLaw};
+use tamis_core::{DVec3, Domain, ExitRecord, Observer, PassageRecord};
+use tamis_event::predict::{fixed_contact_within, pair_contact};
+use tamis_event::roots::RootMethod;
+use tamis_integrate::Integrator;
+
+use super::Engine;
+use crate::SoftError;
+
+/// Fewest steps of flight a certificate must leave for a particle to go free (below that, the
+/// bookkeeping costs more than the steps it saves).
+pub const MIN_FLIGHT: u64 = 4;
+
+/// Steps a stepped particle waits before it tries to go free again after a certificate came
+/// out shorter than [`MIN_FLIGHT`] or a stepped neighbour's reach covered it.
+pub const RETRY_AFTER: u64 = 8;
+
+/// A particle held as its parabola from step `k0`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub(crate) struct FreeGrain {
+    pub(crate) id: u32,
+    pub(crate) radius: f64,
+    pub(crate) mass: f64,
+    pub(crate) material: u16,
+    /// Step of (x0, v0).
+    pub(crate) k0: u64,
+    pub(crate) x0: DVec3,
+    pub(crate) v0: DVec3,
+    /// Constant angular velocity (zero without rotation).
+    pub(crate) omega: DVec3,
+    pub(crate) passed: bool,
+    pub(crate) rest_since: f64,
+    pub(crate) rest_ref: DVec3,
+    /// Bumped at every certificate: calendar and grid entries of an older generation are stale.
+    pub(crate) epoch: u32,
+    /// Step of the one valid calendar entry.
+    pub(crate) next: u64,
+    /// Step at which the particle must be stepped again.
+    pub(crate) wake: u64,
+    /// Box swept by the particle over its certificate window, inflated by radius + m/2.
+    pub(crate) lo: DVec3,
+    pub(crate) hi: DVec3,
+    pub(crate) live: bool,
+    /// Filed this step by a particle trying to go free (it is still in the columns).
+    pub(crate) tentative: bool,
+}
+
+impl FreeGrain {
+    /// Position and velocity at step `k ≥ k0`.
+    #[inline]
+    pub(crate) fn at(&self, k: u64, dt: f64, g: DVec3) -> (DVec3, DVec3) {
+        let tau = (k - self.k0) as f64 * dt;
+        (
+            self.x0 + tau * self.v0 + (0.5 * tau * tau) * g,
+            self.v0 + tau * g,
+        )
+    }
+}
+
+/// Counters of multi-rate stepping.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct MultirateStats {
+    /// Particles that went free.
+    pub flights: u64,
+    /// Free particles handed back to the integrator.
+    pub wakeups: u64,
+    /// Certificates computed (going free, window ends, passages).
+    pub certificates: u64,
+    /// Attempts to go free that failed (certificate too short, stepped neighbour near).
+    pub refused: u64,
+    /// Particle-steps not executed by the integrator (free particles × steps).
+    pub skipped_particle_steps: u64,
+    /// Exits recorded from a parabola.
+    pub free_exits: u64,
+}
+
+/// The free particles, their calendar and counters (the part of multi-rate stepping that is
+/// checkpointed; the spatial index of their boxes is rebuilt from it).
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub(crate) struct FreeSet {
+    pub(crate) grains: Vec<FreeGrain>,
+    vacant: Vec<u32>,
+    /// (step, slot, generation), processed in this order.
+    calendar: BTreeSet<(u64, u32, u32)>,
+    pub(crate) live: usize,
+    pub(crate) stats: MultirateStats,
+}
+
+impl FreeSet {
+    fn alloc(&mut self, g: FreeGrain) -> u32 {
+        self.live += 1;
+        match self.vacant.pop() {
+            Some(s) => {
+                self.grains[s as usize] = g;
+                s
+            }
+            None => {
+                self.grains.push(g);
+                (self.grains.len() - 1) as u32
+            }
+        }
+    }
+
+    fn release(&mut self, slot: u32) {
+        let g = &mut self.grains[slot as usize];
+        g.live = false;
+        g.tentative = false;
+        g.epoch = g.epoch.wrapping_add(1);
+        self.live -= 1;
+        self.vacant.push(slot);
+    }
+
+    fn schedule(&mut self, slot: u32, step: u64) {
+        let g = &mut self.grains[slot as usize];
+        g.next = step;
+        self.calendar.insert((step, slot, g.epoch));
+    }
+
+    /// Live slots in slot order.
+    pub(crate) fn live_slots(&self) -> impl Iterator<Item = usize> + '_ {
+        (0..self.grains.len()).filter(|&s| self.grains[s].live && !self.grains[s].tentative)
+    }
+}
+
+/// A uniform grid of the free particles' swept boxes (lateral axes wrap like the domain).
+#[derive(Debug, Clone)]
+pub(crate) struct BoxGrid {
+    grid: Grid,
+    len: DVec3,
+    cells: Vec<Vec<(u32, u32)>>,
+}
+
+impl BoxGrid {
+    fn new(domain: &Domain, cell: f64) -> Result<Self, SoftError> {
+        let grid = Grid::fitting(domain, cell, 1 << 20).map_err(SoftError::Search)?;
+        Ok(Self {
+            cells: vec![Vec::new(); grid.len()],
+            len: domain.lengths(),
+            grid,
+        })
+    }
+
+    /// Calls `f` with every cell index the box [lo, hi] overlaps.
+    fn for_cells(&self, lo: DVec3, hi: DVec3, mut f: impl FnMut(usize)) {
+        let (g0, cs, n, per) = (
+            self.grid.lo(),
+            self.grid.cell_size(),
+            self.grid.dims(),
+            self.grid.periodic(),
+        );
+        let mut r = [(0i64, 0i64); 3];
+        for a in 0..3 {
+            let d = i64::from(n[a]);
+            let c0 = ((lo[a] - g0[a]) / cs[a]).floor();
+            let c1 = ((hi[a] - g0[a]) / cs[a]).floor();
+            // Saturating casts: a box of non-finite extent covers the whole axis.
+            let (c0, c1) = (c0.max(-1e15) as i64, c1.min(1e15) as i64);
+            r[a] = if c0 > c1 {
+                (0, d - 1)
+            } else if per[a] {
+                if c1 - c0 + 1 >= d {
+                    (0, d - 1)
+                } else {
+                    (c0, c1)
+                }
+            } else {
+                (c0.clamp(0, d - 1), c1.clamp(0, d - 1))
+            };
+        }
+        for z in r[2].0..=r[2].1 {
+            for y in r[1].0..=r[1].1 {
+                for x in r[0].0..=r[0].1 {
+                    let c = [
+                        x.rem_euclid(i64::from(n[0])) as u32,
+                        y.rem_euclid(i64::from(n[1])) as u32,
+                        z.rem_euclid(i64::from(n[2])) as u32,
+                    ];
+                    f(self.grid.index(c) as usize);
+                }
+            }
+        }
+    }
+
+    fn insert(&mut self, slot: u32, epoch: u32, lo: DVec3, hi: DVec3, set: &FreeSet) {
+        let mut cells = Vec::new();
+        self.for_cells(lo, hi, |c| cells.push(c));
+        for c in cells {
+            let v = &mut self.cells[c];
+            // Stale entries go when their cell is next written.
+            v.retain(|&(s, gn)| {
+                let g = &set.grains[s as usize];
+                g.live && g.epoch == gn
+            });
+            v.push((slot, epoch));
+        }
+    }
+
+    /// Live entries whose box overlaps [lo, hi] (deduplicated, in slot order).
+    fn query(&self, lo: DVec3, hi: DVec3, set: &FreeSet, out: &mut Vec<u32>) {
+        out.clear();
+        self.for_cells(lo, hi, |c| {
+            for &(s, gn) in &self.cells[c] {
+                let g = &set.grains[s as usize];
+                if g.live && g.epoch == gn && boxes_meet(lo, hi, g.lo, g.hi, self.len, &self.grid) {
+                    out.push(s);
+                }
+            }
+        });
+        out.sort_unstable();
+        out.dedup();
+    }
+}
+
+/// Whether two boxes overlap, lateral axes taken at their nearest periodic images.
+fn boxes_meet(alo: DVec3, ahi: DVec3, blo: DVec3, bhi: DVec3, len: DVec3, grid: &Grid) -> bool {
+    let per = grid.periodic();
+    (0..3).all(|a| {
+        let mut shift = 0.0;
+        if per[a] {
+            let d = 0.5 * (alo[a] + ahi[a]) - 0.5 * (blo[a] + bhi[a]);
+            shift = (d / len[a]).round() * len[a];
+        }
+        alo[a] - shift <= bhi[a] && blo[a] <= ahi[a] - shift
+    })
+}
+
+/// Minimum-image difference along the periodic axes.
+fn min_image(mut d: DVec3, len: DVec3, per: [bool; 3]) -> DVec3 {
+    for a in 0..3 {
+        if per[a] {
+            d[a] -= (d[a] / len[a]).round() * len[a];
+        }
+    }
+    d
+}
+
+/// What multi-rate stepping derives from the scene (not checkpointed: rebuilt from it).
+#[derive(Debug, Clone)]
+pub(crate) struct MrCtx {
+    /// Bed grains reachable from each cell by a particle of radius ≤ r_max + m + travel.
+    bed: BedIndex,
+    /// The free particles' boxes.
+    grid: BoxGrid,
+    /// Largest travel of one certificate window, m.
+    pub(crate) travel: f64,
+    /// Certificate margin m, m.
+    pub(crate) margin: f64,
+    /// Reach of a stepped particle over its radius when it looks for free ones, m.
+    reach: f64,
+    scratch: Vec<u32>,
+}
+
+impl MrCtx {
+    pub(crate) fn new(
+        domain: &Domain,
+        bed_pos: &[DVec3],
+        bed_radius: &[f64],
+        r_max: f64,
+        skin: f64,
+    ) -> Result<Self, SoftError> {
+        let margin = 0.05 * skin;
+        let travel = 2.0 * r_max + skin;
+        let reach_bed = r_max + margin + travel;
+        let bed = BedIndex::new(domain, bed_pos, bed_radius, reach_bed, reach_bed)
+            .map_err(SoftError::Search)?;
+        let reach = 0.5 * skin + 0.5 * margin;
+        let grid = BoxGrid::new(domain, 2.0 * (r_max + margin + reach) + travel)?;
+        Ok(Self {
+            bed,
+            grid,
+            travel,
+            margin,
+            reach,
+            scratch: Vec::new(),
+        })
+    }
+}
+
+/// A certificate: the step to be stepped again, the step of the next calendar entry, the
+/// swept box.
+struct Certificate {
+    wake: u64,
+    next: u64,
+    lo: DVec3,
+    hi: DVec3,
+}
+
+/// Earliest τ > 0 at which h0 + h1 τ + ½ a τ² reaches 0, for h0 > 0.
+fn first_crossing(h0: f64, h1: f64, a: f64) -> Option<f64> {
+    let (qa, qb, qc) = (0.5 * a, h1, h0);
+    if qa == 0.0 {
+        return (qb < 0.0).then(|| -qc / qb);
+    }
+    let disc = qb * qb - 4.0 * qa * qc;
+    if disc < 0.0 {
+        return None;
+    }
+    let q = -0.5 * (qb + qb.signum() * disc.sqrt());
+    let mut best: Option<f64> = None;
+    for r in [q / qa, if q != 0.0 { qc / q } else { f64::NAN }] {
+        if r > 0.0 && best.is_none_or(|b| r < b) {
+            best = Some(r);
+        }
+    }
+    best
+}
+
+/// The first step after `now` at which `cond` holds, near the continuous estimate `tau` (s
+/// after `now`): the estimate is corrected by evaluating `cond` at grid steps, so the step is
+/// the one the parabola evaluated at grid steps gives.
+fn first_step(now: u64, tau: Option<f64>, dt: f64, cond: impl Fn(u64) -> bool) -> u64 {
+    let Some(tau) = tau.filter(|t| t.is_finite()) else {
+        return u64::MAX;
+    };
+    let steps = (tau / dt).ceil();
+    if steps >= 1e15 {
+        return u64::MAX;
+    }
+    let guess = now + (steps as u64).max(1);
+    let mut s = guess;
+    while s > now + 1 && cond(s - 1) {
+        s -= 1;
+    }
+    for _ in 0..64 {
+        if cond(s) {
+            return s;
+        }
+        s += 1;
+    }
+    // Never reached for a root of a quadratic; an early re-examination is safe (the particle
+    // is certified again from there).
+    guess
+}
+
+impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T, I, PP> {
+    /// The certificate of a particle at (p, v), radius r, at step `now` ([`MrCtx`]); `slot` is
+    /// its own slot (skipped among the free ones), and the free partners whose contact comes
+    /// first have their own wake brought forward.
+    fn certify(&mut self, slot: u32, now: u64) -> Certificate {
+        let dt = self.cfg.dt;
+        let g = self.cfg.gravity;
+        let me = self.free.grains[slot as usize].clone();
+        let (p, v) = me.at(now, dt, g);
+        let r = me.radius;
+        let mr = self.mr.as_mut().expect("multirate context");
+        self.free.stats.certificates += 1;
+        // Window: a travel of at most `travel` from p.
+        let (sv, sg) = (v.length(), g.length());
+        let tau_w = 2.0 * mr.travel / (sv + (sv * sv + 2.0 * sg * mr.travel).sqrt());
+        let mut end = now + ((tau_w / dt).floor() as u64).max(1);
+        let tau_end = (end - now) as f64 * dt;
+        // Swept box of the centre over [0, tau_end]: the end points and the apex per axis.
+        let q = |t: f64| p + t * v + (0.5 * t * t) * g;
+        let (mut lo, mut hi) = (p.min(q(tau_end)), p.max(q(tau_end)));
+        for a in 0..3 {
+            if g[a] != 0.0 {
+                let t = -v[a] / g[a];
+                if t > 0.0 && t < tau_end {
+                    let x = q(t)[a];
+                    lo[a] = lo[a].min(x);
+                    hi[a] = hi[a].max(x);
+                }
+            }
+        }
+        let pad = DVec3::splat(r + 0.5 * mr.margin);
+        let (lo, hi) = (lo - pad, hi + pad);
+        let mut wake = end;
+        // Bed grains: the first root at r + R + m within the window.
+        let off = p - self.domain.wrap(p);
+        for e in mr.bed.near(p) {
+            let c = e.center + off;
+            let sigma = r + e.radius + mr.margin;
+            if let Some(t) = fixed_contact_within(p - c, v, g, sigma, RootMethod::Isolate, tau_end)
+            {
+                wake = wake.min(now + (t / dt).floor() as u64);
+            }
+        }
+        // Free particles: straight relative motion (particles do not interact in tracer mode).
+        let mut near = std::mem::take(&mut mr.scratch);
+        if PP {
+            mr.grid.query(lo, hi, &self.free, &mut near);
+        } else {
+            near.clear();
+        }
+        let (len, per) = (self.domain.lengths(), self.domain.periodic());
+        for &h in &near {
+            if h == slot {
+                continue;
+            }
+            let o = &self.free.grains[h as usize];
+            let (ph, vh) = o.at(now, dt, g);
+            let sigma = r + o.radius + mr.margin;
+            if let Some(t) = pair_contact(min_image(p - ph, len, per), v - vh, sigma) {
+                let w = now + (t / dt).floor() as u64;
+                wake = wake.min(w);
+                if w < o.wake {
+                    let o = &mut self.free.grains[h as usize];
+                    o.wake = w;
+                    if w < o.next {
+                        let old = (o.next, h, o.epoch);
+                        self.free.calendar.remove(&old);
+                        self.free.schedule(h, w.max(now));
+                    }
+                }
+            }
+        }
+        self.mr.as_mut().expect("multirate context").scratch = near;
+        // Observers' planes.
+        let floor = self.cfg.observers.exit_floor_z;
+        // Grid positions as the calendar evaluates them (from k0), so the step found is the
+        // one at which the crossing is recorded.
+        let at = |k: u64| me.at(k, dt, g).0;
+        let exit = first_step(now, first_crossing(p.z - r - floor, v.z, g.z), dt, |k| {
+            at(k).z - r <= floor
+        });
+        end = end.min(exit);
+        if let Some(pz) = self.cfg.observers.passage_z
+            && !me.passed
+            && p.z >= pz
+        {
+            let pass = first_step(now, first_crossing(p.z - pz, v.z, g.z), dt, |k| {
+                at(k).z < pz
+            });
+            end = end.min(pass);
+        }
+        let wake = wake.max(now);
+        Certificate {
+            wake,
+            next: end.min(wake),
+            lo,
+            hi,
+        }
+    }
+
+    /// Files slot's certificate: generation, calendar, box grid.
+    fn file(&mut self, slot: u32, c: &Certificate) {
+        let gr = &mut self.free.grains[slot as usize];
+        gr.epoch = gr.epoch.wrapping_add(1);
+        gr.wake = c.wake;
+        gr.lo = c.lo;
+        gr.hi = c.hi;
+        let epoch = gr.epoch;
+        self.free.schedule(slot, c.next);
+        // The box grid serves particle contacts only.
+        if PP {
+            let mr = self.mr.as_mut().expect("multirate context");
+            mr.grid.insert(slot, epoch, c.lo, c.hi, &self.free);
+        }
+    }
+
+    /// The multi-rate pass at the end of the observers' pass of step `now`: due calendar
+    /// entries, particles going free, free particles a stepped one reaches.
+    pub(crate) fn multirate_pass<O: Observer + ?Sized>(&mut self, obs: &mut O) {
+        let now = self.clock.step;
+        let dt = self.cfg.dt;
+        let g = self.cfg.gravity;
+        let time = self.time();
+        let mut wake_slots: Vec<u32> = Vec::new();
+        // 1. Due entries.
+        while let Some(&(s, slot, epoch)) = self.free.calendar.first() {
+            if s > now {
+                break;
+            }
+            self.free.calendar.pop_first();
+            let gr = &self.free.grains[slot as usize];
+            if !gr.live || gr.tentative || gr.epoch != epoch || gr.next != s {
+                continue;
+            }
+            let (p, v) = gr.at(now, dt, g);
+            let r = gr.radius;
+            let pz = self.cfg.observers.passage_z.unwrap_or(f64::NEG_INFINITY);
+            if p.z < pz && !gr.passed {
+                let rec = PassageRecord { id: gr.id, time };
+                self.free.grains[slot as usize].passed = true;
+                self.watch.recorder.passage(&rec);
+                obs.passage(&rec);
+            }
+            let gr = &self.free.grains[slot as usize];
+            if p.z - r <= self.cfg.observers.exit_floor_z {
+                let rec = ExitRecord {
+                    id: gr.id,
+                    time,
+                    x: p.x,
+                    y: p.y,
+                };
+                if self.cfg.track_dissipation {
+                    self.ledger.exited += 0.5 * gr.mass * v.length_squared()
+                        + if I::ROTATION {
+                            0.2 * gr.mass * gr.radius * gr.radius * gr.omega.length_squared()
+                        } else {
+                            0.0
+                        }
+                        - gr.mass * g.dot(p);
+                }
+                self.watch.recorder.exit(&rec);
+                obs.exit(&rec);
+                self.free.stats.free_exits += 1;
+                self.free.release(slot);
+                continue;
+            }
+            if now >= gr.wake {
+                wake_slots.push(slot);
+                continue;
+            }
+            // A window's end or a plane: a new certificate from the same parabola.
+            let c = self.certify(slot, now);
+            self.file(slot, &c);
+        }
+        // 2. Stepped particles that may go free (with current lists only: then every pair not
+        //    listed is farther than the lists' margin).
+        let mut tentative: Vec<(usize, u32)> = Vec::new();
+        if self.lists.valid && self.lists_current() {
+            tentative = self.try_free(now);
+        }
+        // 3. Every stepped particle wakes the free ones it reaches; a tentative one it reaches
+        //    stays stepped.
+        let reach = self.mr.as_ref().expect("multirate context").reach;
+        let mut is_tentative = vec![false; self.cols.len()];
+        for &(i, _) in &tentative {
+            is_tentative[i] = true;
+        }
+        let mut hits = std::mem::take(&mut self.mr.as_mut().expect("ctx").scratch);
+        let mut cancel: Vec<u32> = Vec::new();
+        if PP && self.free.live > 0 {
+            let mr = self.mr.as_ref().expect("multirate context");
+            for i in 0..self.cols.len() {
+                if is_tentative[i] {
+                    continue;
+                }
+                let pad = DVec3::splat(self.cols.radius[i] + reach);
+                let p = self.cols.pos[i];
+                mr.grid.query(p - pad, p + pad, &self.free, &mut hits);
+                for &h in &hits {
+                    let gr = &self.free.grains[h as usize];
+                    if gr.tentative {
+                        cancel.push(h);
+                    } else {
+                        wake_slots.push(h);
+                    }
+                }
+            }
+        }
+        self.mr.as_mut().expect("multirate context").scratch = hits;
+        // 4. Apply: tentative ones leave the columns (highest index first, so the indices of
+        //    the others hold), woken ones join them in id order.
+        cancel.sort_unstable();
+        cancel.dedup();
+        let mut leaving: Vec<(usize, u32)> = Vec::new();
+        for (i, slot) in tentative {
+            if cancel.binary_search(&slot).is_ok() {
+                self.free.release(slot);
+                self.watch.try_free[i] = now + RETRY_AFTER;
+                self.free.stats.refused += 1;
+            } else {
+                leaving.push((i, slot));
+            }
+        }
+        leaving.sort_unstable_by_key(|&(i, _)| std::cmp::Reverse(i));
+        let changed = !leaving.is_empty() || !wake_slots.is_empty();
+        for &(i, slot) in &leaving {
+            self.free.grains[slot as usize].tentative = false;
+            self.remove(i);
+            self.free.stats.flights += 1;
+        }
+        wake_slots.sort_unstable();
+        wake_slots.dedup();
+        let mut woken: Vec<(u32, u32)> = wake_slots
+            .into_iter()
+            .filter(|&s| self.free.grains[s as usize].live)
+            .map(|s| (self.free.grains[s as usize].id, s))
+            .collect();
+        woken.sort_unstable();
+        for (_, slot) in woken {
+            self.activate(slot, now);
+        }
+        if changed {
+            self.lists.valid = false;
+        }
+    }
+
+    /// Stepped particles that may go free now: their free-grain records are filed as
+    /// tentative (index in the columns, slot).
+    fn try_free(&mut self, now: u64) -> Vec<(usize, u32)> {
+        let n = self.cols.len();
+        let g = self.cfg.gravity;
+        let margin = self.mr.as_ref().expect("multirate context").margin;
+        let mut cand: Vec<bool> = (0..n)
+            .map(|i| {
+                self.watch.try_free[i] <= now
+                    && self.integ.in_free_flight(
+                        i,
+                        g,
+                        if I::ROTATION {
+                            self.cols.omega[i]
+                        } else {
+                            DVec3::ZERO
+                        },
+                    )
+            })
+            .collect();
+        if !cand.iter().any(|&c| c) {
+            return Vec::new();
+        }
+        let (c, l) = (&self.cols, &self.lists);
+        for i in 0..n {
+            if !cand[i] {
+                continue;
+            }
+            let (p, r) = (c.pos[i], c.radius[i]);
+            for ent in &l.bed[l.bed_start[i] as usize..l.bed_start[i + 1] as usize] {
+                let s = r + ent.radius + margin;
+                if (p - ent.centre).length_squared() <= s * s {
+                    cand[i] = false;
+                    break;
+                }
+            }
+        }
+        if PP {
+            for i in 0..n {
+                for ent in &l.pp[l.pp_start[i] as usize..l.pp_start[i + 1] as usize] {
+                    let j = ent.j as usize;
+                    if !(cand[i] || cand[j]) {
+                        continue;
+                    }
+                    let d = c.pos[i] - (c.pos[j] + self.shifts[ent.shift as usize]);
+                    let s = c.radius[i] + c.radius[j] + margin;
+                    if d.length_squared() <= s * s {
+                        cand[i] = false;
+                        cand[j] = false;
+                    }
+                }
+            }
+        }
+        let mut out = Vec::new();
+        for i in 0..n {
+            if !cand[i] {
+                continue;
+            }
+            let c = &self.cols;
+            let gr = FreeGrain {
+                id: c.id[i],
+                radius: c.radius[i],
+                mass: c.mass[i],
+                material: c.material[i],
+                k0: now,
+                x0: c.pos[i],
+                v0: c.vel[i],
+                omega: if I::ROTATION { c.omega[i] } else { DVec3::ZERO },
+                passed: self.watch.passed[i],
+                rest_since: self.watch.rest_since[i],
+                rest_ref: self.watch.rest_ref[i],
+                epoch: 0,
+                next: u64::MAX,
+                wake: u64::MAX,
+                lo: DVec3::ZERO,
+                hi: DVec3::ZERO,
+                live: true,
+                tentative: true,
+            };
+            let slot = self.free.alloc(gr);
+            let cert = self.certify(slot, now);
+            if cert.wake < now + MIN_FLIGHT {
+                self.free.release(slot);
+                self.watch.try_free[i] = now + RETRY_AFTER;
+                self.free.stats.refused += 1;
+                continue;
+            }
+            self.file(slot, &cert);
+            out.push((i, slot));
+        }
+        out
+    }
+
+    /// Hands free particle `slot` back to the columns, at its state of step `now`.
+    fn activate(&mut self, slot: u32, now: u64) {
+        let (dt, g) = (self.cfg.dt, self.cfg.gravity);
+        let gr = self.free.grains[slot as usize].clone();
+        let (p, v) = gr.at(now, dt, g);
+        let c = &mut self.cols;
+        c.id.push(gr.id);
+        c.pos.push(p);
+        c.vel.push(v);
+        if I::ROTATION {
+            c.omega.push(gr.omega);
+            c.alpha.push(DVec3::ZERO);
+        }
+        c.radius.push(gr.radius);
+        c.mass.push(gr.mass);
+        c.material.push(gr.material);
+        c.acc.push(g);
+        let w = &mut self.watch;
+        w.passed.push(gr.passed);
+        w.rest_since.push(gr.rest_since);
+        w.rest_ref.push(gr.rest_ref);
+        w.try_free.push(now + 1);
+        self.lists.ref_pos.push(p);
+        self.integ.push(g, DVec3::ZERO);
+        self.free.stats.wakeups += 1;
+        self.free.stats.skipped_particle_steps += now - gr.k0;
+        self.free.release(slot);
+    }
+
+    /// Rebuilds the box grid from the free set (after a restore).
+    pub(crate) fn refile_free(&mut self) {
+        let slots: Vec<usize> = self.free.live_slots().collect();
+        if let Some(mr) = self.mr.as_mut().filter(|_| PP) {
+            for s in slots {
+                let g = &self.free.grains[s];
+                let (epoch, lo, hi) = (g.epoch, g.lo, g.hi);
+                mr.grid.insert(s as u32, epoch, lo, hi, &self.free);
+            }
+        }
+    }
+
+    /// Calls `f(id, position, velocity, radius)` for every free particle at the current step,
+    /// in slot order.
+    pub(crate) fn for_each_free(&self, mut f: impl FnMut(&FreeGrain, DVec3, DVec3)) {
+        let (now, dt, g) = (self.clock.step, self.cfg.dt, self.cfg.gravity);
+        for s in self.free.live_slots() {
+            let gr = &self.free.grains[s];
+            let (p, v) = gr.at(now, dt, g);
+            f(gr, p, v);
+        }
+    }
+
+    /// The trapping rule's check for the free particles (as `rest_check` does for the stepped
+    /// ones); returns whether all of them meet it.
+    pub(crate) fn rest_check_free(&mut self, time: f64) -> bool {
+        let (now, dt, g) = (self.clock.step, self.cfg.dt, self.cfg.gravity);
+        let reach = self.cfg.rest_radius;
+        let rest_time = self.cfg.stop.rest_time;
+        let mut all = true;
+        for s in 0..self.free.grains.len() {
+            let gr = &mut self.free.grains[s];
+            if !gr.live || gr.tentative {
+                continue;
+            }
+            let (p, _) = gr.at(now, dt, g);
+            let moved = (p - gr.rest_ref).length_squared();
+            if moved > reach * reach || moved.is_nan() || gr.rest_since.is_nan() {
+                gr.rest_ref = p;
+                gr.rest_since = time;
+            }
+            all &= time - gr.rest_since >= rest_time;
+        }
+        all
+    }
+
+    /// Multi-rate counters, including the particle-steps the free particles are skipping now.
+    pub fn multirate_stats(&self) -> MultirateStats {
+        let mut s = self.free.stats;
+        let now = self.clock.step;
+        for k in self.free.live_slots() {
+            s.skipped_particle_steps += now - self.free.grains[k].k0;
+        }
+        s
+    }
+
+    /// Free (not stepped) particles now; 0 with plain stepping.
+    pub fn free_len(&self) -> usize {
+        self.free.live
+    }
+}
