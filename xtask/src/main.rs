@@ -6,6 +6,7 @@
 //! runs write under `target/xtask/partial/` instead of over the committed reports ([`out`]).
 
 mod accuracy;
+mod multirate;
 mod out;
 mod peers;
 mod physics;
@@ -18,6 +19,7 @@ commands:
   accuracy   contact-law x integrator accuracy and cost (docs/accuracy/contact.md)
   validate   the thesis figures (docs/validation/README.md)
   peers      tamis against LIGGGHTS and LAMMPS (docs/peers.md); `peers --physics` for the physics
+  multirate  time to solution, plain against multi-rate stepping (docs/multirate.md)
 partial runs (validate --only, accuracy --quick, a reduced peers sweep, peers --physics --only)
 write under target/xtask/partial/ and leave the committed reports alone";
 
@@ -33,6 +35,7 @@ fn main() {
         }
         "accuracy" => accuracy::run(rest),
         "validate" => validate::run(rest),
+        "multirate" => multirate::run(rest),
         "peers" if rest.first().is_some_and(|a| a == "--physics") => physics::run(&rest[1..]),
         "peers" => peers::run(rest),
         // Hidden: one tamis run in its own process, for `peers` (RSS isolation).

@@ -250,6 +250,7 @@ fn check_shape<H, const PP: bool>(
         watch.rest_since.len(),
         watch.rest_ref.len(),
         watch.try_free.len(),
+        watch.backoff.len(),
     ];
     if columns.iter().any(|&l| l != n) || cols.omega.len() != spin || cols.alpha.len() != spin {
         return bad("particle columns of different lengths");

@@ -29,7 +29,7 @@ pub mod registry;
 
 pub use config::{SoftConfig, Stepping};
 pub use energy::Energy;
-pub use engine::{ClassLaws, Engine, SHIFT_RANGE};
+pub use engine::{ClassLaws, Engine, MultirateStats, SHIFT_RANGE};
 pub use error::SoftError;
 pub use outcome::{RunStats, SoftOutcome, StopReason};
 pub use registry::{

@@ -51,8 +51,12 @@ pub struct RunStats {
     pub t_forces: f64,
     /// Wall time in `correct`, s.
     pub t_correct: f64,
-    /// Wall time of the observers and exits, s.
+    /// Wall time of the observers and exits, s (including `t_multirate`).
     pub t_observe: f64,
+    /// Wall time of multi-rate stepping's own pass (certificates, wake-ups, particles going
+    /// free), s; part of `t_observe`.
+    #[serde(default)]
+    pub t_multirate: f64,
 }
 
 impl RunStats {

@@ -51,8 +51,13 @@ use crate::SoftError;
 pub const MIN_FLIGHT: u64 = 4;
 
 /// Steps a stepped particle waits before it tries to go free again after a certificate came
-/// out shorter than [`MIN_FLIGHT`] or a stepped neighbour's reach covered it.
+/// out shorter than [`MIN_FLIGHT`] or a stepped neighbour's reach covered it; the wait doubles
+/// at each further refusal, up to [`RETRY_MAX`], and a contact resets it (a particle carried
+/// along in a dense blob would otherwise pay for a certificate every few steps).
 pub const RETRY_AFTER: u64 = 8;
+
+/// Longest wait between two attempts to go free, steps.
+pub const RETRY_MAX: u64 = 1 << 14;
 
 /// A particle held as its parabola from step `k0`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -161,20 +166,24 @@ impl FreeSet {
     }
 }
 
-/// A uniform grid of the free particles' swept boxes (lateral axes wrap like the domain).
+/// A uniform grid of the free particles' swept boxes (lateral axes wrap like the domain). A box
+/// is filed in every cell it overlaps once grown by `pad` (the largest reach of a stepped
+/// particle), so a stepped particle looks in its own cell only.
 #[derive(Debug, Clone)]
 pub(crate) struct BoxGrid {
     grid: Grid,
     len: DVec3,
+    pad: f64,
     cells: Vec<Vec<(u32, u32)>>,
 }
 
 impl BoxGrid {
-    fn new(domain: &Domain, cell: f64) -> Result<Self, SoftError> {
+    fn new(domain: &Domain, cell: f64, pad: f64) -> Result<Self, SoftError> {
         let grid = Grid::fitting(domain, cell, 1 << 20).map_err(SoftError::Search)?;
         Ok(Self {
             cells: vec![Vec::new(); grid.len()],
             len: domain.lengths(),
+            pad,
             grid,
         })
     }
@@ -222,7 +231,8 @@ impl BoxGrid {
 
     fn insert(&mut self, slot: u32, epoch: u32, lo: DVec3, hi: DVec3, set: &FreeSet) {
         let mut cells = Vec::new();
-        self.for_cells(lo, hi, |c| cells.push(c));
+        let pad = DVec3::splat(self.pad);
+        self.for_cells(lo - pad, hi + pad, |c| cells.push(c));
         for c in cells {
             let v = &mut self.cells[c];
             // Stale entries go when their cell is next written.
@@ -245,6 +255,39 @@ impl BoxGrid {
                 }
             }
         });
+        out.sort_unstable();
+        out.dedup();
+    }
+}
+
+impl BoxGrid {
+    /// Live entries whose box comes within `reach` (≤ the grid's pad) of `p` (deduplicated, in
+    /// slot order).
+    fn query_point(&self, p: DVec3, reach: f64, set: &FreeSet, out: &mut Vec<u32>) {
+        out.clear();
+        let per = self.grid.periodic();
+        for &(s, ep) in &self.cells[self.grid.cell_of(p) as usize] {
+            let g = &set.grains[s as usize];
+            if !(g.live && g.epoch == ep) {
+                continue;
+            }
+            let mut d2 = 0.0;
+            for a in 0..3 {
+                let mut x = p[a];
+                if per[a] {
+                    // Boxes and the point are unwrapped: bring the point to the box's image.
+                    let (c, l) = (0.5 * (g.lo[a] + g.hi[a]), self.len[a]);
+                    if (x - c).abs() > 0.5 * l {
+                        x -= ((x - c) / l).round() * l;
+                    }
+                }
+                let d = (g.lo[a] - x).max(x - g.hi[a]).max(0.0);
+                d2 += d * d;
+            }
+            if d2 <= reach * reach {
+                out.push(s);
+            }
+        }
         out.sort_unstable();
         out.dedup();
     }
@@ -298,12 +341,18 @@ impl MrCtx {
         skin: f64,
     ) -> Result<Self, SoftError> {
         let margin = 0.05 * skin;
-        let travel = 2.0 * r_max + skin;
+        // Short windows keep boxes small, so in a dense region a box overlaps few stepped
+        // particles; a certificate costs microseconds, a skin of flight thousands of steps.
+        let travel = skin;
         let reach_bed = r_max + margin + travel;
         let bed = BedIndex::new(domain, bed_pos, bed_radius, reach_bed, reach_bed)
             .map_err(SoftError::Search)?;
         let reach = 0.5 * skin + 0.5 * margin;
-        let grid = BoxGrid::new(domain, 2.0 * (r_max + margin + reach) + travel)?;
+        let grid = BoxGrid::new(
+            domain,
+            2.0 * (r_max + margin + reach) + travel,
+            r_max + reach,
+        )?;
         Ok(Self {
             bed,
             grid,
@@ -566,9 +615,9 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
                 if is_tentative[i] {
                     continue;
                 }
-                let pad = DVec3::splat(self.cols.radius[i] + reach);
                 let p = self.cols.pos[i];
-                mr.grid.query(p - pad, p + pad, &self.free, &mut hits);
+                mr.grid
+                    .query_point(p, self.cols.radius[i] + reach, &self.free, &mut hits);
                 for &h in &hits {
                     let gr = &self.free.grains[h as usize];
                     if gr.tentative {
@@ -588,8 +637,7 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
         for (i, slot) in tentative {
             if cancel.binary_search(&slot).is_ok() {
                 self.free.release(slot);
-                self.watch.try_free[i] = now + RETRY_AFTER;
-                self.free.stats.refused += 1;
+                self.refuse(i, now);
             } else {
                 leaving.push((i, slot));
             }
@@ -623,20 +671,23 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
         let n = self.cols.len();
         let g = self.cfg.gravity;
         let margin = self.mr.as_ref().expect("multirate context").margin;
-        let mut cand: Vec<bool> = (0..n)
-            .map(|i| {
-                self.watch.try_free[i] <= now
-                    && self.integ.in_free_flight(
-                        i,
-                        g,
-                        if I::ROTATION {
-                            self.cols.omega[i]
-                        } else {
-                            DVec3::ZERO
-                        },
-                    )
-            })
-            .collect();
+        let mut cand = vec![false; n];
+        for i in 0..n {
+            if self.watch.try_free[i] > now {
+                continue;
+            }
+            let w = if I::ROTATION {
+                self.cols.omega[i]
+            } else {
+                DVec3::ZERO
+            };
+            if self.integ.in_free_flight(i, g, w) {
+                cand[i] = true;
+            } else {
+                // In contact: the next attempt comes soon after it ends.
+                self.watch.backoff[i] = RETRY_AFTER as u32;
+            }
+        }
         if !cand.iter().any(|&c| c) {
             return Vec::new();
         }
@@ -700,14 +751,22 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
             let cert = self.certify(slot, now);
             if cert.wake < now + MIN_FLIGHT {
                 self.free.release(slot);
-                self.watch.try_free[i] = now + RETRY_AFTER;
-                self.free.stats.refused += 1;
+                self.refuse(i, now);
                 continue;
             }
             self.file(slot, &cert);
             out.push((i, slot));
         }
         out
+    }
+
+    /// A refused attempt of stepped particle `i` to go free at step `now`.
+    fn refuse(&mut self, i: usize, now: u64) {
+        let w = &mut self.watch;
+        let b = u64::from(w.backoff[i]);
+        w.try_free[i] = now + b;
+        w.backoff[i] = (2 * b).min(RETRY_MAX) as u32;
+        self.free.stats.refused += 1;
     }
 
     /// Hands free particle `slot` back to the columns, at its state of step `now`.
@@ -732,6 +791,7 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
         w.rest_since.push(gr.rest_since);
         w.rest_ref.push(gr.rest_ref);
         w.try_free.push(now + 1);
+        w.backoff.push(RETRY_AFTER as u32);
         self.lists.ref_pos.push(p);
         self.integ.push(g, DVec3::ZERO);
         self.free.stats.wakeups += 1;

@@ -121,6 +121,9 @@ pub(crate) struct Watch {
     /// Per particle: the first step at which multi-rate stepping may try to let it go free
     /// (unused with plain stepping).
     pub(crate) try_free: Vec<u64>,
+    /// Per particle: steps to wait after the next refused attempt to go free (doubled at each
+    /// refusal, reset by a contact).
+    pub(crate) backoff: Vec<u32>,
 }
 
 impl Watch {
@@ -129,6 +132,7 @@ impl Watch {
         self.rest_since.swap_remove(i);
         self.rest_ref.swap_remove(i);
         self.try_free.swap_remove(i);
+        self.backoff.swap_remove(i);
     }
 
     pub(crate) fn permute(&mut self, order: &[usize]) {
@@ -136,6 +140,7 @@ impl Watch {
         self.rest_since = permuted(&self.rest_since, order);
         self.rest_ref = permuted(&self.rest_ref, order);
         self.try_free = permuted(&self.try_free, order);
+        self.backoff = permuted(&self.backoff, order);
     }
 }
 
