@@ -74,6 +74,21 @@ fn engine<I: Integrator, const PP: bool>(
     Engine::new(sys, laws, integ, Method::DEFAULT, cfg(dt, stepping)).unwrap()
 }
 
+/// The same system under plain and under multi-rate stepping.
+fn both<I: Integrator, const PP: bool>(
+    sys: System,
+    integ: I,
+    dt: f64,
+) -> (
+    Engine<LsdNoAttraction, CundallStrack, I, PP>,
+    Engine<LsdNoAttraction, CundallStrack, I, PP>,
+) {
+    (
+        engine(sys.clone(), integ.clone(), dt, Stepping::Plain),
+        engine(sys, integ, dt, Stepping::Multirate),
+    )
+}
+
 /// Every particle's (position, velocity, spin) by id, free ones evaluated at the step.
 fn states<I: Integrator, const PP: bool>(
     e: &Engine<LsdNoAttraction, CundallStrack, I, PP>,
@@ -130,13 +145,7 @@ fn e1_free_flight_is_the_plain_trajectory() {
     p.omega.as_mut().unwrap()[0] = DVec3::new(30.0, -10.0, 5.0);
     let dt = 1.5e-7;
     let steps = 100_000;
-    let mut a: Tracer<Vv> = engine(
-        system(domain, bed.clone(), p.clone()),
-        Vv::new(),
-        dt,
-        Stepping::Plain,
-    );
-    let mut b: Tracer<Vv> = engine(system(domain, bed, p), Vv::new(), dt, Stepping::Multirate);
+    let (mut a, mut b): (Tracer<Vv>, Tracer<Vv>) = both(system(domain, bed, p), Vv::new(), dt);
     a.run_steps(steps).unwrap();
     b.run_steps(steps).unwrap();
     let (sa, sb) = (states(&a), states(&b));
@@ -251,18 +260,8 @@ fn e2_single_collisions_match_plain_stepping() {
         let p = launches(240, seed);
         let dt = 1.5e-7;
         let steps = 8_000;
-        let mut a: Tracer<I> = engine(
-            system(domain, bed.clone(), p.clone()),
-            integ.clone(),
-            dt,
-            Stepping::Plain,
-        );
-        let mut b: Tracer<I> = engine(
-            system(domain, bed.clone(), p),
-            integ,
-            dt,
-            Stepping::Multirate,
-        );
+        let (mut a, mut b): (Tracer<I>, Tracer<I>) =
+            both(system(domain, bed.clone(), p), integ, dt);
         let la = contact_log(&mut a, steps);
         let lb = contact_log(&mut b, steps);
         let contacts: usize = la.values().map(Vec::len).sum();
@@ -303,21 +302,8 @@ fn e2_single_collisions_match_plain_stepping() {
     check(Gear::<4, true>::new(), 12);
 }
 
-/// A 5 D × 5 D Powell bed two grains deep, laterally periodic.
 fn powell_bed() -> (Domain, Bed) {
-    let l = 5.0 * D;
-    let pk = tamis_packing::generate(
-        &tamis_packing::PowellParams::new(300, D, (l, l))
-            .with_seed(3)
-            .with_max_height(2.0 * D),
-    )
-    .unwrap();
-    let bed: Bed = pk.to_bed(0);
-    let top = bed.top().unwrap();
-    (
-        Domain::laterally_periodic(l, l, top + 2.0 * D).unwrap(),
-        bed,
-    )
+    common::powell_bed(2.0 * D)
 }
 
 /// `n` particles in the pores of `bed`, each a random gap (≤ 0.4 radius) from a random grain,
@@ -395,18 +381,8 @@ fn e3_no_contact_is_missed_through_a_bed() {
     add_grazers(&domain, &bed, &mut p, n / 10, 6, tamis_core::GRAVITY);
     let dt = 6e-7;
     let steps = 800;
-    let mut a: Tracer<Vv> = engine(
-        system(domain, bed.clone(), p.clone()),
-        Vv::new(),
-        dt,
-        Stepping::Plain,
-    );
-    let mut b: Tracer<Vv> = engine(
-        system(domain, bed.clone(), p),
-        Vv::new(),
-        dt,
-        Stepping::Multirate,
-    );
+    let (mut a, mut b): (Tracer<Vv>, Tracer<Vv>) =
+        both(system(domain, bed.clone(), p), Vv::new(), dt);
     let la = contact_log(&mut a, steps);
     let lb = contact_log(&mut b, steps);
     let contacts: usize = la.values().map(Vec::len).sum();
@@ -444,18 +420,8 @@ fn e3_no_contact_is_missed_through_a_bed() {
 #[test]
 fn e4_particle_pairs_and_pockets_match_plain_stepping() {
     fn check(name: &str, domain: Domain, bed: Bed, p: Particles, dt: f64, steps: u64, tol: f64) {
-        let mut a: Dense<Vv> = engine(
-            system(domain, bed.clone(), p.clone()),
-            Vv::new(),
-            dt,
-            Stepping::Plain,
-        );
-        let mut b: Dense<Vv> = engine(
-            system(domain, bed.clone(), p),
-            Vv::new(),
-            dt,
-            Stepping::Multirate,
-        );
+        let (mut a, mut b): (Dense<Vv>, Dense<Vv>) =
+            both(system(domain, bed.clone(), p), Vv::new(), dt);
         let la = contact_log(&mut a, steps);
         let lb = contact_log(&mut b, steps);
         assert_eq!(la, lb, "{name}: contacts differ");

@@ -125,11 +125,17 @@ mod tests {
         let eff = Effective::sphere_sphere(1e-5, 1e-5, 1e-3, 1e-3);
         let n = DVec3::new(0.0, 0.6, 0.8);
         let v_t = DVec3::new(0.2, 0.16, -0.12);
-        for phi0 in [DVec3::new(1e-6, -2e-7, 1.5e-7), DVec3::new(-4e-5, 1e-5, 0.0)] {
+        for phi0 in [
+            DVec3::new(1e-6, -2e-7, 1.5e-7),
+            DVec3::new(-4e-5, 1e-5, 0.0),
+        ] {
             let (mut a, mut b) = (phi0, CundallStrack::swapped(phi0));
             let f_i = law.force(2.0, v_t, n, 1e-6, &eff, &mut a);
             let f_j = law.force(2.0, -v_t, -n, 1e-6, &eff, &mut b);
-            assert!((f_i + f_j).length() <= 1e-12 * f_i.length(), "{f_i} vs {f_j}");
+            assert!(
+                (f_i + f_j).length() <= 1e-12 * f_i.length(),
+                "{f_i} vs {f_j}"
+            );
             assert!((a + b).length() <= 1e-12 * a.length());
             let mut c = phi0;
             let wrong = law.force(2.0, -v_t, -n, 1e-6, &eff, &mut c);

@@ -28,9 +28,9 @@ pub struct Lattice {
     pub spin: fn(usize) -> DVec3,
 }
 
-/// A 5 D × 5 D Powell bed two grains deep, and `n` particles on a lattice centred above it and
-/// reaching into its top (sites overlapping a grain are skipped).
-pub fn lattice_scene(n: usize, rotation: bool, lat: &Lattice) -> System {
+/// A 5 D × 5 D Powell bed two grains deep in a laterally periodic box reaching `above` over its
+/// top.
+pub fn powell_bed(above: f64) -> (Domain, Bed) {
     let l = 5.0 * D;
     let pk = tamis_packing::generate(
         &tamis_packing::PowellParams::new(300, D, (l, l))
@@ -40,7 +40,15 @@ pub fn lattice_scene(n: usize, rotation: bool, lat: &Lattice) -> System {
     .unwrap();
     let bed: Bed = pk.to_bed(0);
     let top = bed.top().unwrap();
-    let domain = Domain::laterally_periodic(l, l, top + 4.0 * D).unwrap();
+    (Domain::laterally_periodic(l, l, top + above).unwrap(), bed)
+}
+
+/// The bed of [`powell_bed`], and `n` particles on a lattice centred above it and reaching
+/// into its top (sites overlapping a grain are skipped).
+pub fn lattice_scene(n: usize, rotation: bool, lat: &Lattice) -> System {
+    let l = 5.0 * D;
+    let (domain, bed) = powell_bed(4.0 * D);
+    let top = bed.top().unwrap();
     let materials = MaterialTable::new(
         vec![Material::glass(), Material::steel()],
         PairProps::smooth(0.9),
