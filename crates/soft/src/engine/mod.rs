@@ -37,7 +37,7 @@ use tamis_integrate::{Integrator, State};
 
 pub use forces::CHUNK;
 pub use lists::{RESORT_EVERY, RESORT_EVERY_EXACT, SHIFT_RANGE};
-pub use multirate::{MIN_FLIGHT, MultirateStats, RETRY_AFTER};
+pub use multirate::{MIN_FLIGHT, MultirateStats, RETRY_AFTER, RETRY_MAX};
 
 use self::forces::with_warm;
 use self::lists::ContactLists;
