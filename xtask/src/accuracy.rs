@@ -4,22 +4,32 @@
 //! law of `tamis-contact` (LSD as printed (3.27), LSD with the max(0, ·) fix (3.33), Hertz
 //! (3.21), viscoelastic Hertz (3.22), Walton–Braun (3.34)) on a sphere–plane impact, measures
 //! the error in e_n and t_c against each law's closed form (worst over four contact-onset
-//! phases within a step), times ns per contact-step (median of repeated timed batches), and
-//! writes `docs/accuracy/contact.md` and `docs/accuracy/contact.svg`. `--quick` (shorter
-//! timing batches) is a partial run: it writes the same two files under
-//! `target/xtask/partial/docs/accuracy/` ([`crate::out`]) and leaves the committed ones alone.
+//! phases within a step), measures the CPU time per contact-step (dt = t_c/100) and per
+//! free-flight particle-step of every variant, interleaved, to a ±3 % confidence interval
+//! ([`tamis_harness::timing`]), twice (two passes around the sweep), and writes
+//! `docs/accuracy/contact.md`, `contact.svg` and `contact-costs.json` (the intervals; a previous
+//! one is compared with, [`crate::costs`]). `--quick` (small budget) is a partial run: it writes
+//! the same files under `target/xtask/partial/docs/accuracy/` ([`crate::out`]) and leaves the
+//! committed ones alone.
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 use plotters::prelude::*;
 use tamis_cli::svg::COLORS;
 use tamis_contact::{
     Hertz, Lsd, LsdNoAttraction, NormalLaw, ViscoelasticHertz, WaltonBraun, derive,
 };
-use tamis_harness::{Body, Geometry, Impact, Law, timing};
-use tamis_integrate::{FullStep, Integrator, Scheme, SchemeVisitor, VelocityVerlet, with_scheme};
+use tamis_harness::timing::{self, Budget, Estimate, Variant};
+use tamis_harness::{Body, ContactModel, Geometry, Impact, Law};
+use tamis_integrate::{
+    FullStep, Gear, HalfStep, Integrator, Scheme, SchemeVisitor, Stormer, VelocityVerlet,
+    with_scheme,
+};
+
+use crate::costs::{self, Cell, CostFile, Pass};
+use crate::sysinfo;
 
 /// dt = t_c / DIV for each entry.
 const DIVS: [f64; 6] = [10.0, 20.0, 50.0, 100.0, 200.0, 400.0];
@@ -153,14 +163,12 @@ struct Row {
     scheme: &'static str,
     /// Per DIVS entry.
     errors: Vec<Err>,
-    /// ns per contact-step at dt = t_c/100.
-    timing: timing::Timing,
+    /// CPU ns per contact-step at dt = t_c/100, pass 1.
+    cost: Estimate,
 }
 
 struct Sweep<'a> {
     info: &'a CaseInfo,
-    batches: usize,
-    batch_time: Duration,
 }
 
 impl Sweep<'_> {
@@ -180,19 +188,11 @@ impl Sweep<'_> {
                 t_spread: st.contact_time_spread(t),
             });
         }
-        let imp = Impact::normal(Geometry::SpherePlane, b, b, SPEED, self.info.t_ref / 100.0);
-        let timing = timing::ns_per_contact_step(
-            &imp,
-            integ,
-            Law::normal(law),
-            self.batches,
-            self.batch_time,
-        )
-        .map_err(|e| e.to_string())?;
         Ok(Row {
             scheme: I::NAME,
             errors,
-            timing,
+            // Filled in from pass 1 of the cost measurement.
+            cost: Estimate::from_samples(&[], 0.95, 0.03),
         })
     }
 }
@@ -207,6 +207,125 @@ impl SchemeVisitor for &Sweep<'_> {
             Case::ViscoHertz(l) => self.run(integ, l),
             Case::WaltonBraun(l) => self.run(integ, l),
         }
+    }
+}
+
+/// What a cost variant times: the contact at dt = t_c/100, or a free flight at that dt.
+#[derive(Debug, Clone, Copy)]
+enum Work {
+    Contact,
+    FreeFlight,
+}
+
+/// Builds one cost variant for a concrete integrator. Not a [`SchemeVisitor`]: a variant owns
+/// its integrator beyond the visit, which needs `I: 'static`, a bound `visit` does not give.
+struct MakeVariant<'a> {
+    info: &'a CaseInfo,
+    work: Work,
+    batch_cpu: Duration,
+}
+
+impl MakeVariant<'_> {
+    fn make<I: Integrator + 'static>(&self, integ: I) -> Result<Variant<'static>, String> {
+        match self.info.case {
+            Case::Lsd(l) => self.with(integ, Law::normal(l)),
+            Case::LsdFix(l) => self.with(integ, Law::normal(l)),
+            Case::Hertz(l) => self.with(integ, Law::normal(l)),
+            Case::ViscoHertz(l) => self.with(integ, Law::normal(l)),
+            Case::WaltonBraun(l) => self.with(integ, Law::normal(l)),
+        }
+    }
+
+    fn with<I: Integrator + 'static, M: ContactModel + Clone + 'static>(
+        &self,
+        integ: I,
+        model: M,
+    ) -> Result<Variant<'static>, String> {
+        let dt = self.info.t_ref / 100.0;
+        match self.work {
+            Work::Contact => {
+                let imp = Impact::normal(Geometry::SpherePlane, body(), body(), SPEED, dt);
+                timing::contact_variant(I::NAME, &imp, integ, model, self.batch_cpu)
+            }
+            Work::FreeFlight => {
+                timing::free_flight_variant(I::NAME, body(), dt, integ, model, self.batch_cpu)
+            }
+        }
+        .map_err(|e| format!("{} {}: {e}", I::NAME, self.info.name))
+    }
+
+    /// [`with_scheme`] with `'static` integrators.
+    fn scheme(&self, scheme: Scheme) -> Result<Variant<'static>, String> {
+        match scheme {
+            Scheme::Stormer => self.make(Stormer::<false>::new()),
+            Scheme::VelocityVerletHalf => self.make(VelocityVerlet::<HalfStep, false>::new()),
+            Scheme::VelocityVerletFull => self.make(VelocityVerlet::<FullStep, false>::new()),
+            Scheme::Gear3 => self.make(Gear::<3, false>::new()),
+            Scheme::Gear4 => self.make(Gear::<4, false>::new()),
+            Scheme::Gear5 => self.make(Gear::<5, false>::new()),
+            Scheme::Gear6 => self.make(Gear::<6, false>::new()),
+        }
+    }
+}
+
+/// Group name of the free-flight variants in the cost results.
+const FLIGHT: &str = "free-flight";
+
+/// A cost variant's (group, unit of a step).
+type Tag = (String, &'static str);
+
+/// All cost variants, with their (group, unit): 5 laws × 7 schemes of contact-steps, then one
+/// free flight per scheme (under the first law, which it never evaluates).
+fn variants(
+    infos: &[CaseInfo],
+    batch_cpu: Duration,
+) -> Result<(Vec<Variant<'static>>, Vec<Tag>), String> {
+    let mut vs = Vec::new();
+    let mut tags = Vec::new();
+    for info in infos {
+        let mk = MakeVariant {
+            info,
+            work: Work::Contact,
+            batch_cpu,
+        };
+        for sc in Scheme::ALL {
+            vs.push(mk.scheme(sc)?);
+            tags.push((info.name.to_string(), "contact-step"));
+        }
+    }
+    let mk = MakeVariant {
+        info: &infos[0],
+        work: Work::FreeFlight,
+        batch_cpu,
+    };
+    for sc in Scheme::ALL {
+        vs.push(mk.scheme(sc)?);
+        tags.push((FLIGHT.to_string(), "particle-step"));
+    }
+    Ok((vs, tags))
+}
+
+/// One interleaved pass over all variants.
+fn cost_pass(vs: &mut [Variant<'static>], tags: &[Tag], budget: &Budget, seed: u64) -> Pass {
+    let wall = Instant::now();
+    let m = timing::interleaved(vs, budget, seed);
+    let cells = vs
+        .iter()
+        .zip(tags)
+        .zip(&m.estimates)
+        .map(|((v, (g, unit)), e)| Cell {
+            group: g.clone(),
+            unit: (*unit).to_string(),
+            scheme: v.name.clone(),
+            estimate: *e,
+        })
+        .collect();
+    Pass {
+        seed,
+        rounds: m.rounds,
+        cpu_s: m.cpu.as_secs_f64(),
+        wall_s: wall.elapsed().as_secs_f64(),
+        cells,
     }
 }
 
@@ -244,19 +363,19 @@ impl SchemeVisitor for Drift {
 #[command(
     name = "cargo xtask accuracy",
     about = "Error against cost of every contact law x integrator (docs/accuracy/contact.md)",
-    after_help = "A --quick run is partial: it writes contact.md and contact.svg to \
+    after_help = "A --quick run is partial: it writes contact.md, contact.svg and contact-costs.json to \
                   target/xtask/partial/docs/accuracy/ and leaves the committed ones in \
                   docs/accuracy/ as they are."
 )]
 struct Args {
-    /// Shorter timing batches (noisier timings). Partial run: writes to
+    /// Small cost budget (wide intervals). Partial run: writes to
     /// target/xtask/partial/docs/accuracy/.
     #[arg(long)]
     quick: bool,
 }
 
-/// The folder of `contact.md` and `contact.svg`: `docs/accuracy`, or its partial mirror for
-/// `--quick`, whose noisier timings must not replace the committed ones.
+/// The folder of `contact.md`, `contact.svg` and `contact-costs.json`: `docs/accuracy`, or its
+/// partial mirror for `--quick`, whose wider intervals must not replace the committed ones.
 fn docs_dir(root: &Path, quick: bool) -> PathBuf {
     crate::out::report_path(root, "docs/accuracy", quick)
 }
@@ -291,25 +410,74 @@ pub fn run(args: &[String]) -> Result<(), String> {
             Err(format!("release run failed: {status}"))
         };
     }
-    let (batches, batch_time) = if quick {
-        (3, Duration::from_millis(2))
+    let started = Instant::now();
+    let root = crate::out::workspace_root();
+    let dir = docs_dir(&root, quick);
+    let json = dir.join("contact-costs.json");
+    // Read before anything is written: the comparison is with the previous invocation.
+    let previous: Option<CostFile> = std::fs::read_to_string(&json)
+        .ok()
+        .and_then(|t| serde_json::from_str(&t).ok());
+    let (date, commit, machine) = (
+        sysinfo::now_utc(),
+        sysinfo::git_commit_in(&root),
+        sysinfo::cpu_model(),
+    );
+    let load_before = sysinfo::load_avg();
+    let (budget, batch_cpu) = if quick {
+        (
+            Budget {
+                min_rounds: 3,
+                max_rounds: 20,
+                max_cpu: Duration::from_secs(4),
+                ..Budget::default()
+            },
+            Duration::from_millis(1),
+        )
     } else {
-        (21, Duration::from_millis(10))
+        (
+            // At least 120 rounds: the ±3 % target alone stops after a few dozen, with intervals
+            // too wide to order schemes a few % apart the same way twice.
+            Budget {
+                min_rounds: 120,
+                max_rounds: 2000,
+                max_cpu: Duration::from_secs(100),
+                ..Budget::default()
+            },
+            Duration::from_millis(4),
+        )
     };
     let infos = cases()?;
+    let (mut vs, tags) = variants(&infos, batch_cpu)?;
+    eprintln!(
+        "xtask accuracy: cost pass 1 ({} variants, interleaved)",
+        vs.len()
+    );
+    let pass1 = cost_pass(&mut vs, &tags, &budget, 1);
+    eprintln!(
+        "  {} rounds, {:.0} s CPU, {:.0} s wall",
+        pass1.rounds, pass1.cpu_s, pass1.wall_s
+    );
+    // The accuracy sweep runs between the two passes, so that they are apart in time.
     let mut table: Vec<(CaseInfo, Vec<Row>)> = Vec::new();
     for info in &infos {
-        let sweep = Sweep {
-            info,
-            batches,
-            batch_time,
-        };
+        let sweep = Sweep { info };
         let mut rows = Vec::new();
         for scheme in Scheme::ALL {
-            let row = with_scheme::<false, _>(scheme, &sweep)?;
+            let mut row = with_scheme::<false, _>(scheme, &sweep)?;
+            if let Some(c) = pass1
+                .cells
+                .iter()
+                .find(|c| c.group == info.name && c.scheme == row.scheme)
+            {
+                row.cost = c.estimate;
+            }
             eprintln!(
-                "{:13} {:8} {:6.1} ns/contact-step  |Δe| at t_c/100 = {:.2e}",
-                info.name, row.scheme, row.timing.median_ns, row.errors[3].e_bias
+                "{:13} {:8} {:>24} ns/contact-step  |Δe| at t_c/100 = {:.2e}",
+                info.name,
+                row.scheme,
+                costs::cell_text(&row.cost),
+                row.errors[3].e_bias
             );
             rows.push(row);
         }
@@ -319,18 +487,37 @@ pub fn run(args: &[String]) -> Result<(), String> {
         .iter()
         .map(|&sc| (sc.name(), with_scheme::<false, _>(sc, Drift)))
         .collect();
-    let dir = docs_dir(&crate::out::workspace_root(), quick);
+    eprintln!("xtask accuracy: cost pass 2 (another order)");
+    let pass2 = cost_pass(&mut vs, &tags, &budget, 2);
+    eprintln!(
+        "  {} rounds, {:.0} s CPU, {:.0} s wall",
+        pass2.rounds, pass2.cpu_s, pass2.wall_s
+    );
+    let file = CostFile {
+        date,
+        commit,
+        machine,
+        load_before,
+        load_after: sysinfo::load_avg(),
+        quick,
+        batch_cpu_ms: batch_cpu.as_secs_f64() * 1e3,
+        budget,
+        passes: vec![pass1, pass2],
+    };
     if quick {
         crate::out::announce_partial("accuracy --quick", &dir);
     }
     std::fs::create_dir_all(&dir).map_err(|e| format!("creating {}: {e}", dir.display()))?;
     let md = dir.join("contact.md");
     let svg = dir.join("contact.svg");
-    std::fs::write(&md, markdown(&table, &drift, quick))
-        .map_err(|e| format!("writing {}: {e}", md.display()))?;
+    let text = markdown(&table, &drift, &file, previous.as_ref(), started.elapsed());
+    std::fs::write(&md, text).map_err(|e| format!("writing {}: {e}", md.display()))?;
+    let body = serde_json::to_string_pretty(&file).map_err(|e| e.to_string())?;
+    std::fs::write(&json, body + "\n").map_err(|e| format!("writing {}: {e}", json.display()))?;
     plot(&svg, &table)?;
     println!("wrote {}", md.display());
     println!("wrote {}", svg.display());
+    println!("wrote {}", json.display());
     Ok(())
 }
 
@@ -344,7 +531,15 @@ fn largest_ok(row: &Row) -> Option<usize> {
     })
 }
 
-fn markdown(table: &[(CaseInfo, Vec<Row>)], drift: &[(&str, (f64, f64))], quick: bool) -> String {
+fn markdown(
+    table: &[(CaseInfo, Vec<Row>)],
+    drift: &[(&str, (f64, f64))],
+    file: &CostFile,
+    previous: Option<&CostFile>,
+    elapsed: Duration,
+) -> String {
+    let quick = file.quick;
+    let (p1, p2) = (&file.passes[0], &file.passes[1]);
     let mut s = String::new();
     let _ = writeln!(s, "# What contact accuracy costs\n");
     let _ = writeln!(
@@ -352,6 +547,11 @@ fn markdown(table: &[(CaseInfo, Vec<Row>)], drift: &[(&str, (f64, f64))], quick:
         "Generated by `cargo xtask accuracy{}` (`xtask/src/accuracy.rs`, over `tamis-harness`, `tamis-integrate`, \
          `tamis-contact`); do not edit by hand.\n",
         if quick { " --quick" } else { "" }
+    );
+    let _ = writeln!(
+        s,
+        "- date: {}\n- machine: {}\n- load average (1, 5, 15 min): {} before, {} after\n- commit: `{}`\n",
+        file.date, file.machine, file.load_before, file.load_after, file.commit
     );
     let _ = writeln!(s, "## Set-up\n");
     let _ = writeln!(
@@ -368,12 +568,35 @@ fn markdown(table: &[(CaseInfo, Vec<Row>)], drift: &[(&str, (f64, f64))], quick:
          order, has a per-collision spread that is first order in dt (see the tables); it mostly averages \
          out, leaving the bias. With t_c/dt an exact integer the onset and end errors of the LSD as printed cancel and hide \
          the spread, which is why the sweep shifts t_c/dt.\n\n\
-         Cost: **ns per contact-step** (predict + contact force + correct, two-body system, one contact), median of {} \
-         timed batches of whole contacts at dt = t_c/100, built with `--release` when run as documented below; the machine \
-         is a shared 2-core box with other jobs running, so compare schemes with each other, not with other machines. \
-         The plot's x-axis is **ns per contact** = ns per contact-step × N.\n",
+         The plot's x-axis is **ns per contact** = mean CPU ns per contact-step (pass 1) × N.\n",
         body().mass,
-        if quick { 3 } else { 21 }
+    );
+    let bud = &file.budget;
+    let _ = writeln!(
+        s,
+        "Cost: **CPU ns per step** (the thread's CPU time, `tamis_harness::timing::thread_cpu_time`, so that time \
+         slices given to other processes do not count), built with `--release`, for two kinds of step:\n\n\
+         - **contact-step**: predict + contact force + correct of the two-body system over one whole contact at \
+           dt = t_c/100, replayed from the onset, for every law × scheme ({} variants);\n\
+         - **particle-step** in free flight: the same loop with the sphere falling under gravity 1 m above the plane \
+           (predict, an overlap test that finds no contact, correct), {} steps per flight, one variant per scheme.\n\n\
+         All {} variants are measured together in rounds: each round runs one batch (≈ {} ms of CPU) of every variant, \
+         in an order shuffled every round (fixed seed per pass), so that a slow drift of the machine falls on all \
+         variants alike. Rounds go on until every variant's {:.0} % confidence interval of the mean (Student t over \
+         batches) is within ±{:.0} % of its mean, after at least {} rounds, or until {} rounds or {:.0} s of CPU. A † marks \
+         an interval that did not reach ±{:.0} %. The whole measurement is done twice (**pass 1** before the accuracy \
+         sweep, **pass 2** after it, with another round order): orderings are claimed from pass 1, only where two \
+         intervals are disjoint, and checked in pass 2.\n",
+        p1.cells.iter().filter(|c| c.unit == "contact-step").count(),
+        timing::FLIGHT_STEPS,
+        p1.cells.len(),
+        file.batch_cpu_ms,
+        bud.confidence * 100.0,
+        bud.rel_half_width * 100.0,
+        bud.min_rounds,
+        bud.max_rounds,
+        bud.max_cpu.as_secs_f64(),
+        bud.rel_half_width * 100.0,
     );
     let _ = writeln!(s, "Laws (all frictionless, `Law::normal`):\n");
     for (info, _) in table {
@@ -387,26 +610,120 @@ fn markdown(table: &[(CaseInfo, Vec<Row>)], drift: &[(&str, (f64, f64))], quick:
          the predicted velocity r'^p.\n"
     );
 
+    let reached = |p: &Pass| p.cells.iter().filter(|c| c.estimate.reached).count();
     let _ = writeln!(
         s,
-        "## Cost: ns per contact-step (median [min–max] over batches)\n"
+        "## Cost: CPU ns per step, mean ± 95 % half-width (n batches)\n"
     );
-    let _ = write!(s, "| scheme |");
-    for (info, _) in table {
-        let _ = write!(s, " {} |", info.name);
+    for (name, p) in [("pass 1", p1), ("pass 2", p2)] {
+        let _ = writeln!(
+            s,
+            "{name}: {} rounds, {:.1} s of CPU in the timed batches, {:.1} s of wall time; {} of {} intervals within ±{:.0} %.\n",
+            p.rounds,
+            p.cpu_s,
+            p.wall_s,
+            reached(p),
+            p.cells.len(),
+            file.budget.rel_half_width * 100.0
+        );
     }
-    let _ = write!(s, "\n|---|");
-    for _ in table {
-        let _ = write!(s, "---|");
-    }
-    let _ = writeln!(s);
-    for (k, scheme) in Scheme::ALL.iter().enumerate() {
-        let _ = write!(s, "| {} |", scheme.name());
-        for (_, rows) in table {
-            let t = rows[k].timing;
-            let _ = write!(s, " {:.1} [{:.1}–{:.1}] |", t.median_ns, t.min_ns, t.max_ns);
+    for (name, p) in [("pass 1", p1), ("pass 2", p2)] {
+        let _ = writeln!(s, "### ns per contact-step at dt = t_c/100, {name}\n");
+        let _ = write!(s, "| scheme |");
+        for (info, _) in table {
+            let _ = write!(s, " {} |", info.name);
+        }
+        let _ = write!(s, "\n|---|");
+        for _ in table {
+            let _ = write!(s, "---|");
         }
         let _ = writeln!(s);
+        for scheme in Scheme::ALL {
+            let _ = write!(s, "| {} |", scheme.name());
+            for (info, _) in table {
+                let e = p
+                    .cells
+                    .iter()
+                    .find(|c| c.group == info.name && c.scheme == scheme.name());
+                let _ = write!(
+                    s,
+                    " {} |",
+                    e.map_or("—".into(), |c| costs::cell_text(&c.estimate))
+                );
+            }
+            let _ = writeln!(s);
+        }
+        let _ = writeln!(s);
+    }
+    let _ = writeln!(
+        s,
+        "### ns per particle-step in free flight\n\n| scheme | pass 1 | pass 2 |\n|---|---|---|"
+    );
+    for scheme in Scheme::ALL {
+        let get = |p: &Pass| {
+            p.cells
+                .iter()
+                .find(|c| c.group == FLIGHT && c.scheme == scheme.name())
+                .map_or("—".into(), |c| costs::cell_text(&c.estimate))
+        };
+        let _ = writeln!(s, "| {} | {} | {} |", scheme.name(), get(p1), get(p2));
+    }
+    let _ = writeln!(
+        s,
+        "\n## Orderings\n\nWithin each group (a law's contact-steps, or the free-flight particle-steps), a scheme is \
+         called faster than another only where its **envelope** (the smallest interval holding its intervals of both \
+         passes, so that a drift between the passes counts against the claim) lies wholly below the other's; every \
+         other pair is indistinguishable. Schemes sorted by their pass-1 mean, pass-1 intervals shown."
+    );
+    let claimed = costs::claims_all(&[p1, p2]);
+    let _ = writeln!(s, "{}", costs::ordering_tables(&[p1, p2]));
+    let _ = writeln!(s, "### Between the passes\n");
+    let (text, _, _) = costs::check_section(&costs::claims(p1), p1, &[p2], "pass 1", "pass 2");
+    let _ = writeln!(
+        s,
+        "{text}An ordering is claimed above only where the envelopes of both passes are disjoint: {} orderings are.\n",
+        claimed.len()
+    );
+    let _ = writeln!(s, "### Across invocations\n");
+    match previous {
+        None => {
+            let _ = writeln!(
+                s,
+                "No `contact-costs.json` existed when this invocation started: nothing to compare with yet. The next \
+                 invocation compares its orderings with this one's.\n"
+            );
+        }
+        Some(prev) if prev.passes.len() < 2 => {
+            let _ = writeln!(
+                s,
+                "The previous `contact-costs.json` holds {} pass(es), not two: nothing to compare with.\n",
+                prev.passes.len()
+            );
+        }
+        Some(prev) => {
+            let (q1, q2) = (&prev.passes[0], &prev.passes[1]);
+            let _ = writeln!(
+                s,
+                "Previous invocation: {} at commit `{}` on {} (load {} before, {} after).\n",
+                prev.date, prev.commit, prev.machine, prev.load_before, prev.load_after
+            );
+            let (text, _, _) = costs::check_section(
+                &claimed,
+                p1,
+                &[q1, q2],
+                "this invocation",
+                "both passes of the previous one",
+            );
+            let _ = writeln!(s, "{text}");
+            let (text, _, _) = costs::check_section(
+                &costs::claims_all(&[q1, q2]),
+                q1,
+                &[p1, p2],
+                "the previous invocation",
+                "both passes of this one",
+            );
+            let _ = writeln!(s, "{text}");
+        }
     }
 
     for (info, rows) in table {
@@ -478,10 +795,7 @@ fn markdown(table: &[(CaseInfo, Vec<Row>)], drift: &[(&str, (f64, f64))], quick:
         }
         match all {
             Some(i) => {
-                let mut ns: Vec<f64> = table
-                    .iter()
-                    .map(|(_, rows)| rows[k].timing.median_ns)
-                    .collect();
+                let mut ns: Vec<f64> = table.iter().map(|(_, rows)| rows[k].cost.mean_ns).collect();
                 ns.sort_by(f64::total_cmp);
                 let cost = ns[ns.len() / 2] * DIVS[i];
                 let _ = writeln!(s, " t_c/{} | {cost:.0} |", DIVS[i]);
@@ -533,6 +847,40 @@ fn markdown(table: &[(CaseInfo, Vec<Row>)], drift: &[(&str, (f64, f64))], quick:
     let (sp_lo, sp_hi) = spreads
         .iter()
         .fold((f64::INFINITY, 0.0f64), |a, &x| (a.0.min(x), a.1.max(x)));
+    // How scheme `a` compares with `b` in both passes, counted over the groups given.
+    let claimed = costs::claims_all(&[p1, p2]);
+    let versus = |a: &str, b: &str, groups: &[&str]| {
+        let (mut f, mut i, mut w) = (0, 0, 0);
+        for g in groups {
+            let holds = |x: &str, y: &str| {
+                claimed
+                    .iter()
+                    .any(|c| c.group == *g && c.faster == x && c.slower == y)
+            };
+            if holds(a, b) {
+                f += 1;
+            } else if holds(b, a) {
+                w += 1;
+            } else {
+                i += 1;
+            }
+        }
+        format!(
+            "`{a}` against `{b}`: faster in {f}, indistinguishable in {i}, slower in {w} of {} (both passes)",
+            f + i + w
+        )
+    };
+    let laws: Vec<&str> = table.iter().map(|(info, _)| info.name).collect();
+    let gear_cost = format!(
+        "{}; {}",
+        versus("gear4", "gear5", &laws),
+        versus("gear4", "gear6", &laws)
+    );
+    let flight_cost = [Scheme::Stormer, Scheme::VelocityVerletFull, Scheme::Gear5]
+        .iter()
+        .map(|sc| versus(default, sc.name(), &[FLIGHT]))
+        .collect::<Vec<_>>()
+        .join("; ");
     let _ = writeln!(s, "\n## Engine default\n");
     if let Some((cost, name, div)) = best {
         let _ = writeln!(
@@ -552,13 +900,12 @@ fn markdown(table: &[(CaseInfo, Vec<Row>)], drift: &[(&str, (f64, f64))], quick:
            {:.1e}, above the 1e-3 target; its t_c bias is {:.1e};\n\
          - the Gear predicted velocity is better than the Verlet extrapolation at coarse steps: on the LSD as printed the \
            e_n bias at t_c/10 is {:.1e} for `{default}` against {:.1e} for `stormer`; K = 4, 5 and 6 all meet both \
-           targets for every law from t_c/50 on, with costs within the timing noise of each other;\n\
+           targets for every law from t_c/50 on; per contact-step (over the five laws) {gear_cost};\n\
          - K = 5 and 6 gain nothing at t_c/100 (the contact onset caps every Gear scheme's order, Tuley et al. 2010; \
            Danby et al. 2013) and misbehave at t_c/10 with strong damping (`gear6` worst bias there: {:.1e} in e_n, \
            {:.1e} in t_c);\n\
-         - cost: the ns-per-contact-step table is noisy on this shared machine; the criterion bench \
-           (`cargo bench -p tamis-harness --bench integrators`) gives cleaner per-scheme figures. Gear keeps four extra vectors per \
-           particle (a `[DVec3; 4]` whatever K), velocity Verlet and Störmer one;\n\
+         - cost: see the orderings above (per free-flight particle-step: {flight_cost}). Gear keeps four extra \
+           vectors per particle (a `[DVec3; 4]` whatever K), velocity Verlet and Störmer one;\n\
          - the per-collision spread at t_c/100 on the LSD is {:.1e}–{:.1e} in e_n whatever the scheme: it comes from the \
            force jump at the onset and is first order in dt, so only a smaller step (or an onset-aware force treatment) \
            reduces it;\n\
@@ -598,8 +945,11 @@ fn markdown(table: &[(CaseInfo, Vec<Row>)], drift: &[(&str, (f64, f64))], quick:
     }
     let _ = writeln!(
         s,
-        "\n## Regenerate\n\n```\ncargo xtask accuracy          # re-runs itself with --release (first build: minutes; the sweep: ~10 s)\n\
-         cargo xtask accuracy --quick  # shorter timing batches, written under target/xtask/partial/\n```\n"
+        "\n## Regenerate\n\n```\ncargo xtask accuracy          # re-runs itself with --release\n\
+         cargo xtask accuracy --quick  # small cost budget, written under target/xtask/partial/\n```\n\n\
+         This invocation took {:.0} s of wall time after the build. It also wrote `contact-costs.json` (both passes' \
+         intervals), which the next invocation compares its orderings with.\n",
+        elapsed.as_secs_f64()
     );
     let _ = writeln!(s, "![error against cost](contact.svg)\n");
     s
@@ -632,7 +982,7 @@ fn plot(path: &Path, table: &[(CaseInfo, Vec<Row>)]) -> Result<(), String> {
                                 1 => e.e_spread,
                                 _ => e.t_spread,
                             };
-                            (r.timing.median_ns * d, y.max(floor))
+                            (r.cost.mean_ns * d, y.max(floor))
                         })
                         .collect()
                 })

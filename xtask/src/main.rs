@@ -1,11 +1,14 @@
 //! `cargo xtask <command>`: project automation. Each command writes its outputs under `docs/`
 //! or `target/` and prints what it wrote.
 //!
-//! Commands: `accuracy` (contact-law × integrator sweep, `docs/accuracy/contact.md`),
+//! Commands: `accuracy` (contact-law × integrator sweep, `docs/accuracy/contact.md`; with
+//! `--scene`, whole scenes, `docs/accuracy/scene.md`),
 //! `validate` (thesis figures), `peers` (side-by-side runs against LIGGGHTS/LAMMPS). Partial
 //! runs write under `target/xtask/partial/` instead of over the committed reports ([`out`]).
 
 mod accuracy;
+mod accuracy_scene;
+mod costs;
 mod multirate;
 mod out;
 mod peers;
@@ -16,11 +19,12 @@ mod validate;
 const USAGE: &str =
     "usage: cargo xtask <command> [options]; `cargo xtask <command> --help` for its options
 commands:
-  accuracy   contact-law x integrator accuracy and cost (docs/accuracy/contact.md)
+  accuracy   contact-law x integrator accuracy and cost (docs/accuracy/contact.md);
+             `accuracy --scene` for whole scenes (docs/accuracy/scene.md)
   validate   the thesis figures (docs/validation/README.md)
   peers      tamis against LIGGGHTS and LAMMPS (docs/peers.md); `peers --physics` for the physics
   multirate  time to solution, plain against multi-rate stepping (docs/multirate.md)
-partial runs (validate --only, accuracy --quick, a reduced peers sweep, peers --physics --only)
+partial runs (validate --only, accuracy --quick, accuracy --scene --size smoke, a reduced peers sweep, peers --physics --only)
 write under target/xtask/partial/ and leave the committed reports alone";
 
 fn main() {
@@ -33,6 +37,7 @@ fn main() {
             println!("{USAGE}");
             return;
         }
+        "accuracy" if rest.iter().any(|a| a == "--scene") => accuracy_scene::run(rest),
         "accuracy" => accuracy::run(rest),
         "validate" => validate::run(rest),
         "multirate" => multirate::run(rest),

@@ -5,9 +5,15 @@
 //! Fidelity per mode:
 //! - smoke: H/D 3, a 6 D base, tens of particles, one seed: the pipeline only;
 //! - quick: ED at the thesis's heights; MD at H/D 8 with contacts 16× softer (t_c × 4) and
-//!   dt = t_c/50 (dt × 8, the plan's §3 shortcut; its cost in accuracy is bounded by the
-//!   control run of the "MD-control" entry);
-//! - full: the thesis's scenes (MD at H/D 14, thesis stiffness, dt = t_c/100).
+//!   dt = t_c/50 (dt × 8, the plan's §3 shortcut). Its cost in accuracy is measured by
+//!   variant `k/16 dt/50` of `cargo xtask accuracy --scene` (`docs/accuracy/scene.md`): on
+//!   both scenes there ⟨t⟩ stays within the t_c/200 reference's ensemble resolution for a
+//!   fourteenth to a twentieth of its CPU time, which is why quick keeps it; D_∥ deviates
+//!   significantly on the dilute scene, as it does for most other variants, so quick
+//!   verdicts on the dispersion coefficients are screening, and figure X3 (`figures::engines`)
+//!   reruns one scene at thesis stiffness and t_c/100 beside them;
+//! - full: the thesis's scenes (MD at H/D 14, thesis stiffness, dt = t_c/100, the scene
+//!   default that `docs/accuracy/scene.md` finds indistinguishable from t_c/200 in ⟨t⟩).
 
 use tamis::scene::EngineKind;
 
