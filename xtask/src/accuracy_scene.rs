@@ -282,23 +282,11 @@ const OBSERVABLES: [Observable; 4] = [
     ("dpar", "D_∥ (4.6)", observables::d_par),
 ];
 
-/// Mean and 95 % confidence half-width (Student t) of `v`; half-width NaN for one value.
+/// Mean and 95 % confidence half-width (Student t) of `v`, as the contact costs compute them
+/// ([`tamis_harness::timing::Estimate::from_samples`]); half-width infinite for one value.
 fn mean_ci(v: &[f64]) -> (f64, f64) {
-    let n = v.len() as f64;
-    let m = v.iter().sum::<f64>() / n;
-    if v.len() < 2 {
-        return (m, f64::NAN);
-    }
-    let sd = (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
-    (m, t95(v.len() - 1) * sd / n.sqrt())
-}
-
-/// Two-sided 95 % quantile of Student's t with `dof` degrees of freedom.
-fn t95(dof: usize) -> f64 {
-    use statrs::distribution::{ContinuousCDF, StudentsT};
-    StudentsT::new(0.0, 1.0, dof.max(1) as f64)
-        .map(|t| t.inverse_cdf(0.975))
-        .unwrap_or(f64::NAN)
+    let e = tamis_harness::timing::Estimate::from_samples(v, 0.95, f64::INFINITY);
+    (e.mean_ns, e.half_width_ns)
 }
 
 /// A seed-paired deviation and the seeds it rests on.
@@ -1234,7 +1222,7 @@ mod tests {
         let (m, h) = mean_ci(&[1.0, 2.0, 3.0]);
         assert_eq!(m, 2.0);
         assert!((h - 4.302_652_7 / 3f64.sqrt()).abs() < 1e-6, "{h}");
-        assert!(mean_ci(&[1.0]).1.is_nan());
+        assert!(mean_ci(&[1.0]).1.is_infinite());
     }
 
     fn rec(t: f64) -> RunRecord {
