@@ -159,8 +159,9 @@ fn e1_free_flight_is_the_plain_trajectory() {
     assert_eq!(b.free_len(), 1, "free at the end");
     assert!(
         b.stats().particle_steps < 100,
-        "stepped {} of {steps}",
-        b.stats().particle_steps
+        "stepped {} of {steps}: {:?}",
+        b.stats().particle_steps,
+        b.multirate_stats()
     );
     assert!(b.multirate_stats().skipped_particle_steps > steps - 100);
 }

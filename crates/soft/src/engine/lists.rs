@@ -89,6 +89,29 @@ impl<H> ContactLists<H> {
     }
 }
 
+/// Multiple of the box lengths that brings `d` to its minimum image along the periodic axes.
+#[inline]
+pub(crate) fn image_shift(d: DVec3, lengths: DVec3, per: [bool; 3]) -> DVec3 {
+    let mut s = DVec3::ZERO;
+    for a in 0..3 {
+        if per[a] {
+            s[a] = (d[a] / lengths[a]).round() * lengths[a];
+        }
+    }
+    s
+}
+
+/// The [`PpEntry::shift`] code of a lateral shift, with its multiples of the box (no code
+/// beyond [`SHIFT_RANGE`] periods).
+#[inline]
+pub(crate) fn shift_code(sh: DVec3, lengths: DVec3) -> (Option<u32>, [i32; 2]) {
+    let kx = (sh.x / lengths.x).round() as i32;
+    let ky = (sh.y / lengths.y).round() as i32;
+    let code = (kx.abs() <= SHIFT_RANGE && ky.abs() <= SHIFT_RANGE)
+        .then(|| ((ky + SHIFT_RANGE) * SHIFT_SIDE + kx + SHIFT_RANGE) as u32);
+    (code, [kx, ky])
+}
+
 /// The table of lateral periodic shifts a [`PpEntry::shift`] code indexes.
 pub(crate) fn shift_table(lengths: DVec3) -> Vec<DVec3> {
     (0..SHIFT_SIDE * SHIFT_SIDE)
@@ -164,6 +187,9 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
             return;
         }
         self.cols.permute(&order, I::ROTATION);
+        if let Some(mr) = self.mr.as_mut() {
+            mr.forget_all();
+        }
         self.watch.permute(&order);
         self.integ.permute(&order);
         self.stats.resorts += 1;
@@ -203,16 +229,7 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
         self.stats.rebuilds += 1;
         let lengths = self.domain.lengths();
         let per = self.domain.periodic();
-        let shift_of = |d: DVec3| -> DVec3 {
-            // Multiple of the box length that brings d to its minimum image.
-            let mut s = DVec3::ZERO;
-            for a in 0..3 {
-                if per[a] {
-                    s[a] = (d[a] / lengths[a]).round() * lengths[a];
-                }
-            }
-            s
-        };
+        let shift_of = |d: DVec3| image_shift(d, lengths, per);
         let (old_bed, old_pp) = self.histories_in_progress();
         let has_history = PairLaw::<N, T>::HAS_HISTORY;
         let fresh = ContactHistory::<N, T>::default();
@@ -286,10 +303,8 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
                 partner[a..b].sort_unstable();
                 for e in a..b {
                     let (key, j) = partner[e];
-                    let sh = shift_of(pos[i] - pos[j as usize]);
-                    let kx = (sh.x / lengths.x).round() as i32;
-                    let ky = (sh.y / lengths.y).round() as i32;
-                    if kx.abs() > SHIFT_RANGE || ky.abs() > SHIFT_RANGE {
+                    let (code, [kx, ky]) = shift_code(shift_of(pos[i] - pos[j as usize]), lengths);
+                    if code.is_none() {
                         // Leave consistent (empty) lists behind: the step fails, nothing reads
                         // a half-built list.
                         l.bed_start = vec![0; n + 1];
@@ -316,7 +331,7 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
                     };
                     pp_list.push(PpEntry {
                         j,
-                        shift: ((ky + SHIFT_RANGE) * SHIFT_SIDE + kx + SHIFT_RANGE) as u32,
+                        shift: code.unwrap_or_default(),
                         hist,
                     });
                     pp_key.push(key);

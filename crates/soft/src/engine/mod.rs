@@ -178,6 +178,7 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
                 &bed.radius,
                 if rmax_p > 0.0 { rmax_p } else { cfg.skin },
                 cfg.skin,
+                policy,
             )?)),
         };
         let mut e = Self {

@@ -22,10 +22,15 @@
 //!   Verlet-list rule's own assumption) and wakes them.
 //! - **Going free.** A stepped particle goes free only when the integrator says its flight is
 //!   the parabola ([`Integrator::in_free_flight`]: no force but gravity at the last step), no
-//!   bed grain or stepped particle of its lists is within `r + R + m` (the lists are current,
-//!   so no unlisted one is either), no stepped particle's reach covers its new box, and its
-//!   certificate leaves it at least [`MIN_FLIGHT`] steps of flight. A contact's history is then
-//!   default already (it is reset at the first step without overlap).
+//!   bed grain is within `r + R + m` (from the bed index, complete everywhere), no stepped
+//!   particle's reach covers its new box, and its certificate leaves it at least
+//!   [`MIN_FLIGHT`] steps of flight. A contact's history is then default already (it is reset
+//!   at the first step without overlap). It is tried at steps where the lists are re-filed
+//!   anyway and every [`FREE_EVERY`] steps, so that leaving the columns costs at most one
+//!   re-filing per [`FREE_EVERY`] steps.
+//! - **Waking.** A woken particle joins the columns at the last index with lists of its own
+//!   (bed grains and stepped particles within reach until the next re-filing); the other
+//!   lists stand.
 //! - **Observers** see the same state: passages and exits at the grid step where the parabola
 //!   evaluated there crosses the plane; samples, rest checks and the end-of-run records evaluate
 //!   the parabolas at the step.
@@ -36,14 +41,15 @@
 use std::collections::BTreeSet;
 
 use serde::{Deserialize, Serialize};
-use tamis_broadphase::{BedIndex, Grid};
-use tamis_contact::{NormalLaw, TangentialLaw};
+use tamis_broadphase::{BedIndex, Grid, RebuildPolicy};
+use tamis_contact::{ContactHistory, NormalLaw, TangentialLaw};
 use tamis_core::{DVec3, Domain, ExitRecord, Observer, PassageRecord};
 use tamis_event::predict::{fixed_contact_within, pair_contact};
 use tamis_event::roots::RootMethod;
 use tamis_integrate::Integrator;
 
 use super::Engine;
+use super::lists::{BedEntry, PpEntry, image_shift, shift_code};
 use crate::SoftError;
 
 /// Fewest steps of flight a certificate must leave for a particle to go free (below that, the
@@ -58,6 +64,13 @@ pub const RETRY_AFTER: u64 = 8;
 
 /// Longest wait between two attempts to go free, steps.
 pub const RETRY_MAX: u64 = 1 << 14;
+
+/// Steps between two attempts to go free at steps where the lists are not re-filed anyway
+/// (each flight that starts then costs a re-filing, shared by every particle leaving at it).
+pub const FREE_EVERY: u64 = 32;
+
+/// Steps between two checks, in debug builds, that no free particle overlaps anything.
+const DEBUG_CHECK_EVERY: u64 = 16;
 
 /// A particle held as its parabola from step `k0`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -268,29 +281,47 @@ impl BoxGrid {
         let per = self.grid.periodic();
         for &(s, ep) in &self.cells[self.grid.cell_of(p) as usize] {
             let g = &set.grains[s as usize];
-            if !(g.live && g.epoch == ep) {
-                continue;
-            }
-            let mut d2 = 0.0;
-            for a in 0..3 {
-                let mut x = p[a];
-                if per[a] {
-                    // Boxes and the point are unwrapped: bring the point to the box's image.
-                    let (c, l) = (0.5 * (g.lo[a] + g.hi[a]), self.len[a]);
-                    if (x - c).abs() > 0.5 * l {
-                        x -= ((x - c) / l).round() * l;
-                    }
-                }
-                let d = (g.lo[a] - x).max(x - g.hi[a]).max(0.0);
-                d2 += d * d;
-            }
-            if d2 <= reach * reach {
+            if g.live && g.epoch == ep && box_dist2(p, g.lo, g.hi, self.len, per) <= reach * reach {
                 out.push(s);
             }
         }
         out.sort_unstable();
         out.dedup();
     }
+}
+
+/// Squared distance from `p` to the box [lo, hi], lateral axes at the point's image nearest
+/// the box (boxes and points are unwrapped).
+#[inline]
+fn box_dist2(p: DVec3, lo: DVec3, hi: DVec3, len: DVec3, per: [bool; 3]) -> f64 {
+    let mut d2 = 0.0;
+    for a in 0..3 {
+        let mut x = p[a];
+        if per[a] {
+            let (c, l) = (0.5 * (lo[a] + hi[a]), len[a]);
+            if (x - c).abs() > 0.5 * l {
+                x -= ((x - c) / l).round() * l;
+            }
+        }
+        let d = (lo[a] - x).max(x - hi[a]).max(0.0);
+        d2 += d * d;
+    }
+    d2
+}
+
+/// What one stepped particle knows of the free boxes near it: every live box within
+/// `r + reach + slack` of `q`, where it last looked in the box grid. While it stays within
+/// `slack` of `q`, a box within `r + reach` of it is in the list (filed before the look, it
+/// was within `r + reach + slack` of `q`; filed after, [`Engine::file`] added it), so it
+/// checks its few listed boxes instead of the grid.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Near {
+    valid: bool,
+    /// The particle's id (a guard: lists are per column index).
+    id: u32,
+    q: DVec3,
+    /// (slot, generation) of the boxes.
+    boxes: Vec<(u32, u32)>,
 }
 
 /// Whether two boxes overlap, lateral axes taken at their nearest periodic images.
@@ -329,7 +360,30 @@ pub(crate) struct MrCtx {
     pub(crate) margin: f64,
     /// Reach of a stepped particle over its radius when it looks for free ones, m.
     reach: f64,
+    /// The lists' displacement threshold when a woken particle's lists can be filed on their
+    /// own ([`Engine::append_woken`]): a Verlet-list search whose threshold the bed index
+    /// covers. `None`: a wake-up re-files every list.
+    append_thr: Option<f64>,
+    /// How far a stepped particle moves before it looks in the box grid again, m.
+    slack: f64,
+    /// Per stepped particle (column index), the free boxes near it.
+    near: Vec<Near>,
     scratch: Vec<u32>,
+}
+
+impl MrCtx {
+    /// Column `i` now holds another particle and the columns are `len` long (a swap-remove).
+    pub(crate) fn forget_index(&mut self, i: usize, len: usize) {
+        if let Some(n) = self.near.get_mut(i) {
+            n.valid = false;
+        }
+        self.near.truncate(len);
+    }
+
+    /// Every column may hold another particle (a re-sort).
+    pub(crate) fn forget_all(&mut self) {
+        self.near.clear();
+    }
 }
 
 impl MrCtx {
@@ -339,19 +393,27 @@ impl MrCtx {
         bed_radius: &[f64],
         r_max: f64,
         skin: f64,
+        policy: RebuildPolicy,
     ) -> Result<Self, SoftError> {
         let margin = 0.05 * skin;
         // Short windows keep boxes small, so in a dense region a box overlaps few stepped
         // particles; a certificate costs microseconds, a skin of flight thousands of steps.
         let travel = skin;
+        let append_thr = match policy {
+            RebuildPolicy::Displacement { threshold } if threshold <= margin + travel => {
+                Some(threshold)
+            }
+            _ => None,
+        };
         let reach_bed = r_max + margin + travel;
         let bed = BedIndex::new(domain, bed_pos, bed_radius, reach_bed, reach_bed)
             .map_err(SoftError::Search)?;
         let reach = 0.5 * skin + 0.5 * margin;
+        let slack = 0.25 * skin;
         let grid = BoxGrid::new(
             domain,
             2.0 * (r_max + margin + reach) + travel,
-            r_max + reach,
+            r_max + reach + slack,
         )?;
         Ok(Self {
             bed,
@@ -359,6 +421,9 @@ impl MrCtx {
             travel,
             margin,
             reach,
+            append_thr,
+            slack,
+            near: Vec::new(),
             scratch: Vec::new(),
         })
     }
@@ -452,7 +517,8 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
         }
         let pad = DVec3::splat(r + 0.5 * mr.margin);
         let (lo, hi) = (lo - pad, hi + pad);
-        let mut wake = end;
+        // A window's end is not a wake-up: the particle is certified again from its parabola.
+        let mut wake = u64::MAX;
         // Bed grains: the first root at r + R + m within the window.
         let off = p - self.domain.wrap(p);
         for e in mr.bed.near(p) {
@@ -533,6 +599,13 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
         if PP {
             let mr = self.mr.as_mut().expect("multirate context");
             mr.grid.insert(slot, epoch, c.lo, c.hi, &self.free);
+            let (len, per) = (self.domain.lengths(), self.domain.periodic());
+            for (i, nr) in mr.near.iter_mut().enumerate() {
+                let s = self.cols.radius[i] + mr.reach + mr.slack;
+                if nr.valid && box_dist2(nr.q, c.lo, c.hi, len, per) <= s * s {
+                    nr.boxes.push((slot, epoch));
+                }
+            }
         }
     }
 
@@ -594,36 +667,59 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
             let c = self.certify(slot, now);
             self.file(slot, &c);
         }
-        // 2. Stepped particles that may go free (with current lists only: then every pair not
-        //    listed is farther than the lists' margin).
+        // 2. Stepped particles that may go free: when the lists are re-filed anyway (the
+        //    displacement rule fired this step, or an exact search re-files at every step), and
+        //    else every FREE_EVERY steps, so that going free costs at most one re-filing per
+        //    FREE_EVERY steps however many particles leave; the lists must still be those of
+        //    the stepped particles (no exit this step), as `try_free` reads them by index.
         let mut tentative: Vec<(usize, u32)> = Vec::new();
-        if self.lists.valid && self.lists_current() {
+        let refiling = !self.lists.valid || matches!(self.policy, RebuildPolicy::EveryStep);
+        if (refiling || now.is_multiple_of(FREE_EVERY)) && self.lists_current() {
             tentative = self.try_free(now);
         }
         // 3. Every stepped particle wakes the free ones it reaches; a tentative one it reaches
         //    stays stepped.
         let reach = self.mr.as_ref().expect("multirate context").reach;
-        let mut is_tentative = vec![false; self.cols.len()];
-        for &(i, _) in &tentative {
-            is_tentative[i] = true;
-        }
+        // `try_free` lists them in index order.
+        let is_tentative = |i: usize| tentative.binary_search_by_key(&i, |t| t.0).is_ok();
         let mut hits = std::mem::take(&mut self.mr.as_mut().expect("ctx").scratch);
         let mut cancel: Vec<u32> = Vec::new();
         if PP && self.free.live > 0 {
-            let mr = self.mr.as_ref().expect("multirate context");
-            for i in 0..self.cols.len() {
-                if is_tentative[i] {
+            let mr = self.mr.as_mut().expect("multirate context");
+            let (c, set) = (&self.cols, &self.free);
+            let (len, per) = (self.domain.lengths(), self.domain.periodic());
+            let slack2 = mr.slack * mr.slack;
+            mr.near.resize_with(c.len(), Near::default);
+            for i in 0..c.len() {
+                if !tentative.is_empty() && is_tentative(i) {
                     continue;
                 }
-                let p = self.cols.pos[i];
-                mr.grid
-                    .query_point(p, self.cols.radius[i] + reach, &self.free, &mut hits);
-                for &h in &hits {
-                    let gr = &self.free.grains[h as usize];
-                    if gr.tentative {
-                        cancel.push(h);
-                    } else {
-                        wake_slots.push(h);
+                let (p, ri) = (c.pos[i], c.radius[i]);
+                let nr = &mut mr.near[i];
+                debug_assert!(
+                    !nr.valid || nr.id == c.id[i],
+                    "near list of another particle"
+                );
+                if !nr.valid || (p - nr.q).length_squared() > slack2 {
+                    mr.grid
+                        .query_point(p, ri + reach + mr.slack, set, &mut hits);
+                    nr.boxes.clear();
+                    nr.boxes
+                        .extend(hits.iter().map(|&h| (h, set.grains[h as usize].epoch)));
+                    (nr.valid, nr.id, nr.q) = (true, c.id[i], p);
+                }
+                nr.boxes.retain(|&(h, ep)| {
+                    let g = &set.grains[h as usize];
+                    g.live && g.epoch == ep
+                });
+                for &(h, _) in &nr.boxes {
+                    let g = &set.grains[h as usize];
+                    if box_dist2(p, g.lo, g.hi, len, per) <= (ri + reach) * (ri + reach) {
+                        if g.tentative {
+                            cancel.push(h);
+                        } else {
+                            wake_slots.push(h);
+                        }
                     }
                 }
             }
@@ -657,11 +753,57 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
             .map(|s| (self.free.grains[s as usize].id, s))
             .collect();
         woken.sort_unstable();
+        // Woken particles get lists of their own while the others' lists stand; anything else
+        // that changed the columns re-files every list at the next step.
+        let thr = self.mr.as_ref().expect("multirate context").append_thr;
+        let mut append = match thr {
+            Some(_) => self.lists.valid && leaving.is_empty() && self.lists_current(),
+            None => false,
+        };
         for (_, slot) in woken {
             self.activate(slot, now);
+            if append {
+                append = self.append_woken(self.cols.len() - 1, thr.unwrap_or_default());
+            }
         }
-        if changed {
+        if changed && !append {
             self.lists.valid = false;
+        }
+        if cfg!(debug_assertions) && now.is_multiple_of(DEBUG_CHECK_EVERY) {
+            self.assert_free_clear();
+        }
+    }
+
+    /// Debug builds: no free particle overlaps a bed grain or a stepped particle (design note
+    /// E6, with the plain overlap test) — a missed wake-up would show as such an overlap.
+    fn assert_free_clear(&self) {
+        let (now, dt, g) = (self.clock.step, self.cfg.dt, self.cfg.gravity);
+        let mr = self.mr.as_ref().expect("multirate context");
+        let (len, per) = (self.domain.lengths(), self.domain.periodic());
+        for s in self.free.live_slots() {
+            let gr = &self.free.grains[s];
+            let (p, _) = gr.at(now, dt, g);
+            let off = p - self.domain.wrap(p);
+            for e in mr.bed.near(p) {
+                let d = (p - (e.center + off)).length();
+                assert!(
+                    d > gr.radius + e.radius,
+                    "free particle {} overlaps bed grain {} at step {now}",
+                    gr.id,
+                    e.index
+                );
+            }
+            if PP {
+                for j in 0..self.cols.len() {
+                    let d = min_image(p - self.cols.pos[j], len, per).length();
+                    assert!(
+                        d > gr.radius + self.cols.radius[j],
+                        "free particle {} overlaps stepped particle {} at step {now}",
+                        gr.id,
+                        self.cols.id[j]
+                    );
+                }
+            }
         }
     }
 
@@ -691,15 +833,21 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
         if !cand.iter().any(|&c| c) {
             return Vec::new();
         }
+        // Bed grains from the bed index, which is complete wherever the particles are (the
+        // lists, filed before the displacement rule fired, may lack a grain now within the
+        // margin). Stepped neighbours from the lists only sift: step 3 of the pass checks every
+        // stepped particle against the new box.
         let (c, l) = (&self.cols, &self.lists);
+        let mr = self.mr.as_ref().expect("multirate context");
         for i in 0..n {
             if !cand[i] {
                 continue;
             }
             let (p, r) = (c.pos[i], c.radius[i]);
-            for ent in &l.bed[l.bed_start[i] as usize..l.bed_start[i + 1] as usize] {
-                let s = r + ent.radius + margin;
-                if (p - ent.centre).length_squared() <= s * s {
+            let off = p - self.domain.wrap(p);
+            for e in mr.bed.near(p) {
+                let s = r + e.radius + margin;
+                if (p - (e.center + off)).length_squared() <= s * s {
                     cand[i] = false;
                     break;
                 }
@@ -749,7 +897,7 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
             };
             let slot = self.free.alloc(gr);
             let cert = self.certify(slot, now);
-            if cert.wake < now + MIN_FLIGHT {
+            if cert.next < now + MIN_FLIGHT {
                 self.free.release(slot);
                 self.refuse(i, now);
                 continue;
@@ -797,6 +945,69 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
         self.free.stats.wakeups += 1;
         self.free.stats.skipped_particle_steps += now - gr.k0;
         self.free.release(slot);
+    }
+
+    /// Files the contact lists of the particle just woken at index `i` (the last), leaving
+    /// every other list as it is: the bed grains within r + R + thr and the stepped particles
+    /// within r + r_j + 3 thr, with fresh histories (a free particle touches nothing). They stay
+    /// complete until the displacement rule re-files every list: by then this particle is
+    /// within thr of where it woke, and a partner within thr of its own reference, so within
+    /// 2 thr of where it is now. Returns false, changing nothing, when a partner's image is
+    /// beyond the shift table (the caller then re-files every list, which reports it).
+    fn append_woken(&mut self, i: usize, thr: f64) -> bool {
+        let mr = self.mr.as_ref().expect("multirate context");
+        let (c, l) = (&self.cols, &mut self.lists);
+        debug_assert!(l.owner.len() == i && c.len() == i + 1 && l.ref_pos.len() == i + 1);
+        let (p, r) = (c.pos[i], c.radius[i]);
+        let (len, per) = (self.domain.lengths(), self.domain.periodic());
+        let mut bed: Vec<(u32, DVec3, f64)> = Vec::new();
+        for e in mr.bed.near(p) {
+            let k = e.index;
+            let g = self.bed.pos[k as usize];
+            let centre = g + image_shift(p - g, len, per);
+            let s = r + e.radius + thr;
+            if (p - centre).length_squared() <= s * s {
+                bed.push((k, centre, e.radius));
+            }
+        }
+        bed.sort_unstable_by_key(|b| b.0);
+        bed.dedup_by_key(|b| b.0);
+        let mut pp: Vec<(u32, u32, u32)> = Vec::new();
+        if PP {
+            for j in 0..i {
+                let sh = image_shift(p - c.pos[j], len, per);
+                let s = r + c.radius[j] + 3.0 * thr;
+                if (p - (c.pos[j] + sh)).length_squared() <= s * s {
+                    let Some(code) = shift_code(sh, len).0 else {
+                        return false;
+                    };
+                    pp.push((c.id[j], j as u32, code));
+                }
+            }
+            // In partner order, as a re-filing files them.
+            pp.sort_unstable();
+        }
+        let fresh = ContactHistory::<N, T>::default();
+        for (k, centre, radius) in bed {
+            l.bed.push(BedEntry {
+                centre,
+                radius,
+                hist: fresh,
+            });
+            l.bed_key.push(k);
+        }
+        l.bed_start.push(l.bed.len() as u32);
+        for (key, j, shift) in pp {
+            l.pp.push(PpEntry {
+                j,
+                shift,
+                hist: fresh,
+            });
+            l.pp_key.push(key);
+        }
+        l.pp_start.push(l.pp.len() as u32);
+        l.owner.push(c.id[i]);
+        true
     }
 
     /// Rebuilds the box grid from the free set (after a restore).

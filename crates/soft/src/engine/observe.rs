@@ -162,6 +162,9 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
 
     /// Removes particle `i` from every column (swap-remove: the last particle takes its index).
     pub(crate) fn remove(&mut self, i: usize) {
+        if let Some(mr) = self.mr.as_mut() {
+            mr.forget_index(i, self.cols.len() - 1);
+        }
         self.cols.swap_remove(i, I::ROTATION);
         self.watch.swap_remove(i);
         self.lists.ref_pos.swap_remove(i);
