@@ -255,9 +255,9 @@ impl Variant {
 
 /// A run and the thread CPU time it took.
 #[derive(Debug, Clone, Serialize, Deserialize)]
-struct Timed {
-    cpu_s: f64,
-    record: RunRecord,
+pub(crate) struct Timed {
+    pub(crate) cpu_s: f64,
+    pub(crate) record: RunRecord,
 }
 
 /// The observables compared, with how they are read off a run.
@@ -390,7 +390,9 @@ impl Cell {
 
 /// Runs every spec not in the cache, `jobs` at a time, each on its own thread (thread CPU
 /// time measured around it); returns the results in the order of `specs`.
-fn run_all(
+/// Runs `specs` (label, scheduling weight, spec), `jobs` at a time, heaviest first, each run
+/// cached under `cache` by its content key and timed in thread CPU seconds.
+pub(crate) fn run_all(
     specs: &[(String, f64, RunSpec)],
     cache: &Path,
     jobs: usize,

@@ -11,6 +11,9 @@
 //! - [`campaign`]: each run a pure function of (scene, seed, probes) under a content-hash key,
 //!   written atomically; resumable; a run shared by several figures runs once.
 //! - [`probe`]: the extra observables a figure asks for, through the observer seam.
+//! - [`ensemble`]: replicas perturbed by 10⁻¹² d, and two ensembles told apart only beyond
+//!   that chaotic scatter (multi-rate against plain stepping, `cargo xtask multirate
+//!   --ensemble`).
 //!
 //! Users can run and judge any figure from their own code:
 //!
@@ -25,6 +28,7 @@
 
 pub mod campaign;
 pub mod criteria;
+pub mod ensemble;
 pub mod figures;
 pub mod observables;
 pub mod probe;
