@@ -388,11 +388,12 @@ impl Cell {
     }
 }
 
-/// Runs every spec not in the cache, `jobs` at a time, each on its own thread (thread CPU
-/// time measured around it); returns the results in the order of `specs`.
-/// Runs `specs` (label, scheduling weight, spec), `jobs` at a time, heaviest first, each run
-/// cached under `cache` by its content key and timed in thread CPU seconds.
+/// Runs every spec (label, scheduling weight, spec) not in the cache, `jobs` at a time,
+/// heaviest first, each on its own thread (thread CPU time measured around it) and cached under
+/// `cache` by its content key; returns the results in the order of `specs`. `what` names the
+/// command in its progress lines.
 pub(crate) fn run_all(
+    what: &str,
     specs: &[(String, f64, RunSpec)],
     cache: &Path,
     jobs: usize,
@@ -416,7 +417,7 @@ pub(crate) fn run_all(
     todo.sort_by(|&a, &b| specs[b].1.total_cmp(&specs[a].1));
     let cached = specs.len() - todo.len();
     eprintln!(
-        "accuracy --scene: {} runs ({} cached, {} to run, {} at a time)",
+        "{what}: {} runs ({} cached, {} to run, {} at a time)",
         specs.len(),
         cached,
         todo.len(),
@@ -517,7 +518,7 @@ pub fn run(args: &[String]) -> Result<(), String> {
     }
     let cache = root.join("target/xtask/accuracy-scene");
     let t0 = std::time::Instant::now();
-    let timed = run_all(&specs, &cache, a.jobs, a.fresh, &commit)?;
+    let timed = run_all("accuracy --scene", &specs, &cache, a.jobs, a.fresh, &commit)?;
     let wall = t0.elapsed().as_secs_f64();
     let load_after = sysinfo::load_avg();
     let mut tables = Vec::new();

@@ -333,7 +333,14 @@ fn run_ensemble(
     let cache = crate::out::workspace_root().join("target/xtask/multirate-ensemble");
     let commit = sysinfo::git_commit();
     let load_before = sysinfo::load_avg();
-    let timed = crate::accuracy_scene::run_all(&specs, &cache, jobs, false, &commit)?;
+    let timed = crate::accuracy_scene::run_all(
+        "multirate --ensemble",
+        &specs,
+        &cache,
+        jobs,
+        false,
+        &commit,
+    )?;
     let (plain, mr): (Vec<_>, Vec<_>) = timed.iter().enumerate().partition(|(i, _)| *i < r);
     let cpu = |v: &[(usize, &crate::accuracy_scene::Timed)]| -> f64 {
         v.iter().map(|(_, t)| t.cpu_s).sum::<f64>() / v.len().max(1) as f64
