@@ -188,6 +188,11 @@ pub(crate) struct BoxGrid {
     len: DVec3,
     pad: f64,
     cells: Vec<Vec<(u32, u32)>>,
+    /// Per cell, the stepped particles whose [`Near`] list was looked up from a point in it
+    /// (column index, [`Near::look`]): a box filed later reaches exactly the lists anchored
+    /// in the cells it is filed in, so filing it costs the cells it covers, not one test per
+    /// stepped particle.
+    anchors: Vec<Vec<(u32, u64)>>,
 }
 
 impl BoxGrid {
@@ -195,6 +200,7 @@ impl BoxGrid {
         let grid = Grid::fitting(domain, cell, 1 << 20).map_err(SoftError::Search)?;
         Ok(Self {
             cells: vec![Vec::new(); grid.len()],
+            anchors: vec![Vec::new(); grid.len()],
             len: domain.lengths(),
             pad,
             grid,
@@ -242,11 +248,20 @@ impl BoxGrid {
         }
     }
 
-    fn insert(&mut self, slot: u32, epoch: u32, lo: DVec3, hi: DVec3, set: &FreeSet) {
-        let mut cells = Vec::new();
+    /// Files the box in every cell it overlaps once grown by the pad; `cells` receives them.
+    fn insert(
+        &mut self,
+        slot: u32,
+        epoch: u32,
+        lo: DVec3,
+        hi: DVec3,
+        set: &FreeSet,
+        cells: &mut Vec<usize>,
+    ) {
+        cells.clear();
         let pad = DVec3::splat(self.pad);
         self.for_cells(lo - pad, hi + pad, |c| cells.push(c));
-        for c in cells {
+        for &c in cells.iter() {
             let v = &mut self.cells[c];
             // Stale entries go when their cell is next written.
             v.retain(|&(s, gn)| {
@@ -290,6 +305,99 @@ impl BoxGrid {
     }
 }
 
+/// The stepped particles binned by cell for one pass's wake-ups: linked cells whose heads
+/// carry the pass that wrote them, so a pass costs its particles, never a sweep of the cells.
+#[derive(Debug, Clone)]
+pub(crate) struct SteppedCells {
+    grid: Grid,
+    /// Per cell: (pass, last column index filed, or `u32::MAX`).
+    head: Vec<(u64, u32)>,
+    /// Per column index, the one filed before it in its cell.
+    next: Vec<u32>,
+    pass: u64,
+}
+
+impl SteppedCells {
+    /// Cells at least `reach` wide (enlarged to stay under 2^18 cells).
+    fn new(domain: &Domain, reach: f64) -> Result<Self, SoftError> {
+        let grid = Grid::fitting(domain, reach, 1 << 18).map_err(SoftError::Search)?;
+        Ok(Self {
+            head: vec![(0, u32::MAX); grid.len()],
+            grid,
+            next: Vec::new(),
+            pass: 0,
+        })
+    }
+
+    /// Starts a pass with no particle filed.
+    fn begin(&mut self) {
+        self.pass += 1;
+        self.next.clear();
+    }
+
+    /// Files column index `j` (the next one: `j` = particles filed so far) at `p`.
+    fn push(&mut self, j: usize, p: DVec3) {
+        debug_assert_eq!(j, self.next.len());
+        let h = &mut self.head[self.grid.cell_of(p) as usize];
+        if h.0 != self.pass {
+            *h = (self.pass, u32::MAX);
+        }
+        self.next.push(h.1);
+        h.1 = j as u32;
+    }
+
+    /// Calls `f` with every filed index in the cells around `p` (a superset of those within
+    /// one cell width of it).
+    fn around(&self, p: DVec3, mut f: impl FnMut(usize)) {
+        let (c, n, per) = (self.grid.coords(p), self.grid.dims(), self.grid.periodic());
+        let mut cells = [0u32; 27];
+        let mut k = 0;
+        for dz in -1i64..=1 {
+            for dy in -1i64..=1 {
+                for dx in -1i64..=1 {
+                    let mut q = [0u32; 3];
+                    let mut inside = true;
+                    for (a, d) in [dx, dy, dz].into_iter().enumerate() {
+                        let v = i64::from(c[a]) + d;
+                        let m = i64::from(n[a]);
+                        q[a] = if per[a] {
+                            v.rem_euclid(m) as u32
+                        } else if (0..m).contains(&v) {
+                            v as u32
+                        } else {
+                            inside = false;
+                            0
+                        };
+                    }
+                    if inside {
+                        cells[k] = self.grid.index(q);
+                        k += 1;
+                    }
+                }
+            }
+        }
+        // A periodic axis of fewer than three cells meets the same cell twice.
+        let cells = &mut cells[..k];
+        cells.sort_unstable();
+        let mut last = u32::MAX;
+        for &cell in cells.iter() {
+            if cell == last {
+                continue;
+            }
+            last = cell;
+            let h = self.head[cell as usize];
+            if h.0 != self.pass {
+                continue;
+            }
+            let mut j = h.1;
+            while j != u32::MAX {
+                f(j as usize);
+                j = self.next[j as usize];
+            }
+        }
+    }
+}
+
 /// Squared distance from `p` to the box [lo, hi], lateral axes at the point's image nearest
 /// the box (boxes and points are unwrapped).
 #[inline]
@@ -317,6 +425,9 @@ fn box_dist2(p: DVec3, lo: DVec3, hi: DVec3, len: DVec3, per: [bool; 3]) -> f64 
 #[derive(Debug, Clone, Default)]
 pub(crate) struct Near {
     valid: bool,
+    /// Which look this is (unique over the run): the key of its entry in
+    /// [`BoxGrid::anchors`].
+    look: u64,
     /// The particle's id (a guard: lists are per column index).
     id: u32,
     q: DVec3,
@@ -364,11 +475,17 @@ pub(crate) struct MrCtx {
     /// own ([`Engine::append_woken`]): a Verlet-list search whose threshold the bed index
     /// covers. `None`: a wake-up re-files every list.
     append_thr: Option<f64>,
+    /// The stepped particles by cell, for [`Engine::append_woken`]'s particle partners (with
+    /// `append_thr`).
+    stepped: Option<SteppedCells>,
     /// How far a stepped particle moves before it looks in the box grid again, m.
     slack: f64,
     /// Per stepped particle (column index), the free boxes near it.
     near: Vec<Near>,
+    /// The next [`Near::look`].
+    looks: u64,
     scratch: Vec<u32>,
+    cells: Vec<usize>,
 }
 
 impl MrCtx {
@@ -406,8 +523,22 @@ impl MrCtx {
             _ => None,
         };
         let reach_bed = r_max + margin + travel;
-        let bed = BedIndex::new(domain, bed_pos, bed_radius, reach_bed, reach_bed)
-            .map_err(SoftError::Search)?;
+        let stepped = match append_thr {
+            Some(thr) => Some(SteppedCells::new(domain, 2.0 * r_max + 3.0 * thr)?),
+            None => None,
+        };
+        // Cells as the lists' own bed index sizes them (half a bed radius at least): cells of
+        // the reach alone file each bed grain in thousands of cells (150 MB for 1,551 grains)
+        // for a few entries less per look.
+        let r_bed = bed_radius.iter().copied().fold(0.0, f64::max);
+        let bed = BedIndex::new(
+            domain,
+            bed_pos,
+            bed_radius,
+            reach_bed,
+            (0.5 * r_bed).max(reach_bed),
+        )
+        .map_err(SoftError::Search)?;
         let reach = 0.5 * skin + 0.5 * margin;
         let slack = 0.25 * skin;
         let grid = BoxGrid::new(
@@ -422,9 +553,12 @@ impl MrCtx {
             margin,
             reach,
             append_thr,
+            stepped,
             slack,
             near: Vec::new(),
+            looks: 0,
             scratch: Vec::new(),
+            cells: Vec::new(),
         })
     }
 }
@@ -598,14 +732,24 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
         // The box grid serves particle contacts only.
         if PP {
             let mr = self.mr.as_mut().expect("multirate context");
-            mr.grid.insert(slot, epoch, c.lo, c.hi, &self.free);
+            let mut cells = std::mem::take(&mut mr.cells);
+            mr.grid
+                .insert(slot, epoch, c.lo, c.hi, &self.free, &mut cells);
             let (len, per) = (self.domain.lengths(), self.domain.periodic());
-            for (i, nr) in mr.near.iter_mut().enumerate() {
-                let s = self.cols.radius[i] + mr.reach + mr.slack;
-                if nr.valid && box_dist2(nr.q, c.lo, c.hi, len, per) <= s * s {
-                    nr.boxes.push((slot, epoch));
+            // A list within r + reach + slack ≤ pad of the box is anchored in one of its cells.
+            for &cell in &cells {
+                for &(i, look) in &mr.grid.anchors[cell] {
+                    let Some(nr) = mr.near.get_mut(i as usize) else {
+                        continue;
+                    };
+                    let s = self.cols.radius[i as usize] + mr.reach + mr.slack;
+                    if nr.valid && nr.look == look && box_dist2(nr.q, c.lo, c.hi, len, per) <= s * s
+                    {
+                        nr.boxes.push((slot, epoch));
+                    }
                 }
             }
+            mr.cells = cells;
         }
     }
 
@@ -706,8 +850,19 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
                     nr.boxes.clear();
                     nr.boxes
                         .extend(hits.iter().map(|&h| (h, set.grains[h as usize].epoch)));
-                    (nr.valid, nr.id, nr.q) = (true, c.id[i], p);
+                    (nr.valid, nr.id, nr.q, nr.look) = (true, c.id[i], p, mr.looks);
+                    let cell = mr.grid.grid.cell_of(p) as usize;
+                    let near = &mr.near;
+                    let a = &mut mr.grid.anchors[cell];
+                    // Stale anchors go when their cell is next written.
+                    a.retain(|&(j, look)| {
+                        near.get(j as usize)
+                            .is_some_and(|n| n.valid && n.look == look)
+                    });
+                    a.push((i as u32, mr.looks));
+                    mr.looks += 1;
                 }
+                let nr = &mut mr.near[i];
                 nr.boxes.retain(|&(h, ep)| {
                     let g = &set.grains[h as usize];
                     g.live && g.epoch == ep
@@ -760,10 +915,28 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
             Some(_) => self.lists.valid && leaving.is_empty() && self.lists_current(),
             None => false,
         };
+        if append && PP && !woken.is_empty() {
+            let mr = self.mr.as_mut().expect("multirate context");
+            if let Some(sc) = mr.stepped.as_mut() {
+                sc.begin();
+                for (j, &p) in self.cols.pos.iter().enumerate() {
+                    sc.push(j, p);
+                }
+            }
+        }
         for (_, slot) in woken {
             self.activate(slot, now);
             if append {
-                append = self.append_woken(self.cols.len() - 1, thr.unwrap_or_default());
+                let i = self.cols.len() - 1;
+                append = self.append_woken(i, thr.unwrap_or_default());
+                if let Some(sc) = self
+                    .mr
+                    .as_mut()
+                    .and_then(|m| m.stepped.as_mut())
+                    .filter(|_| PP)
+                {
+                    sc.push(i, self.cols.pos[i]);
+                }
             }
         }
         if changed && !append {
@@ -974,15 +1147,21 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
         bed.dedup_by_key(|b| b.0);
         let mut pp: Vec<(u32, u32, u32)> = Vec::new();
         if PP {
-            for j in 0..i {
+            // Cells at least 2 r_max + 3 thr wide hold every partner within reach.
+            let sc = mr.stepped.as_ref().expect("stepped cells with append_thr");
+            let mut missing = false;
+            sc.around(p, |j| {
                 let sh = image_shift(p - c.pos[j], len, per);
                 let s = r + c.radius[j] + 3.0 * thr;
                 if (p - (c.pos[j] + sh)).length_squared() <= s * s {
-                    let Some(code) = shift_code(sh, len).0 else {
-                        return false;
-                    };
-                    pp.push((c.id[j], j as u32, code));
+                    match shift_code(sh, len).0 {
+                        Some(code) => pp.push((c.id[j], j as u32, code)),
+                        None => missing = true,
+                    }
                 }
+            });
+            if missing {
+                return false;
             }
             // In partner order, as a re-filing files them.
             pp.sort_unstable();
@@ -1017,7 +1196,8 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
             for s in slots {
                 let g = &self.free.grains[s];
                 let (epoch, lo, hi) = (g.epoch, g.lo, g.hi);
-                mr.grid.insert(s as u32, epoch, lo, hi, &self.free);
+                mr.grid
+                    .insert(s as u32, epoch, lo, hi, &self.free, &mut mr.cells);
             }
         }
     }
