@@ -12,7 +12,7 @@ use tamis_event::{EventConfig, RestRule};
 use tamis_soft::{LawChoice, NormalChoice, PairParams, RunChoice, SoftConfig, TangentialChoice};
 
 use super::error::{conflict, invalid};
-use super::{BedSpec, BuiltScene, EVENT_BUDGET_FLOOR, PHI_A, Scene, SceneError};
+use super::{BedSpec, BuiltScene, EVENT_BUDGET_FLOOR, EngineKind, PHI_A, Scene, SceneError};
 
 /// The runtime choices, resolved.
 struct Choices {
@@ -279,6 +279,15 @@ impl Scene {
                 "two blobs without blob_separation",
                 "give blob_separation = l_sep, the face-to-face gap between the blobs along x, m \
                  (Lominé 2007 ch. 5)",
+            ));
+        }
+        if self.engine == EngineKind::Event && !self.effects.particle_contacts {
+            return Err(conflict(
+                &["effects.particle_contacts", "engine"],
+                "effects.particle_contacts = false with engine = \"event\"",
+                "the event-driven engine always collides particles with each other (it has no \
+                 tracer mode): run tracers with engine = \"soft\", or set \
+                 effects.particle_contacts = true",
             ));
         }
         if self.blobs.is_empty() && matches!(self.bed, BedSpec::Powell { .. }) {

@@ -371,3 +371,17 @@ fn a_built_scene_runs_on_its_own_engine() {
         assert_eq!(b.h_init(), b.config.observers.passage_z);
     }
 }
+
+#[test]
+fn tracer_mode_on_the_event_engine_is_refused_not_ignored() {
+    let mut s = small();
+    s.engine = EngineKind::Event;
+    s.effects.friction = false;
+    assert!(s.build().is_ok(), "the event twin of the scene builds");
+    s.effects.particle_contacts = false;
+    let e = s.build().unwrap_err();
+    assert!(matches!(e, SceneError::Conflict { .. }), "{e}");
+    assert!(e.to_string().contains("effects.particle_contacts"), "{e}");
+    s.engine = EngineKind::Soft;
+    assert!(s.build().is_ok(), "tracer mode is the soft engine's");
+}
