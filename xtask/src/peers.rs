@@ -13,7 +13,7 @@
 //!   neighbours with `pair gran`); LAMMPS: `lmp -nocite -in in.lammps` with `bin` and `multi`;
 //!   the same `-var` set as `run_bench.sh`, `OMP_NUM_THREADS=1`. A peer whose binary is not on
 //!   `PATH` is skipped with a note.
-//! - tamis: this binary re-executed as `xtask peers-child --data FILE --steps S --threads T`,
+//! - tamis: this binary re-executed as `xtask peers-child --data FILE --steps S --threads T [--stepping plain|multirate]`,
 //!   which builds `tamis::percolation::peer_scene`, runs `run_soft_steps` and prints one JSON
 //!   line ([`ChildOut`]), so that its RSS is isolated from the parent's.
 //!
@@ -424,18 +424,27 @@ struct ChildArgs {
     /// Force-loop threads.
     #[arg(long, default_value_t = 1)]
     threads: usize,
+    /// Stepping: plain or multirate.
+    #[arg(long, default_value = "plain")]
+    stepping: String,
 }
 
-/// `xtask peers-child --data FILE --steps S --threads T`: one tamis run on a peer data file,
+/// `xtask peers-child --data FILE --steps S --threads T [--stepping plain|multirate]`: one tamis run on a peer data file,
 /// in its own process so that `/usr/bin/time -v` sees tamis' RSS alone. Prints a [`ChildOut`].
 pub fn child(args: &[String]) -> Result<(), String> {
     let ChildArgs {
         data,
         steps,
         threads,
+        stepping,
     } = crate::out::parse_or_exit("xtask peers-child", args);
     let mut scene = tamis::percolation::peer_scene(&data);
     scene.threads = threads;
+    scene.stepping = match stepping.as_str() {
+        "plain" => tamis_soft::Stepping::Plain,
+        "multirate" => tamis_soft::Stepping::Multirate,
+        v => return Err(format!("--stepping {v}: plain or multirate")),
+    };
     let t0 = Instant::now();
     let built = scene.build().map_err(|e| e.to_string())?;
     let build_s = t0.elapsed().as_secs_f64();
@@ -467,7 +476,9 @@ struct Sample {
     tamis: Option<ChildOut>,
 }
 
-/// Runs one (runner, data file) once; `Err` is a note for the report (the sweep goes on).
+/// Runs one (runner, data file) once (tamis with `stepping`: `plain` or `multirate`); `Err` is
+/// a note for the report (the sweep goes on).
+#[allow(clippy::too_many_arguments)]
 fn measure(
     r: Runner,
     dir: &Path,
@@ -477,6 +488,7 @@ fn measure(
     work: &Path,
     baseline: Option<&Path>,
     versions: &mut Vec<String>,
+    stepping: &str,
 ) -> Result<Sample, String> {
     let per = n as f64 * steps as f64;
     match r {
@@ -528,6 +540,8 @@ fn measure(
                 steps.to_string(),
                 "--threads".into(),
                 th.to_string(),
+                "--stepping".into(),
+                stepping.to_string(),
             ]
             .into();
             let proc = run_timed(&exe, &args, work)?;
@@ -562,7 +576,55 @@ fn measure(
     }
 }
 
-fn median(mut v: Vec<f64>) -> Option<f64> {
+/// One timed run of a peer data file outside the `peers` sweep, in its own process under
+/// `/usr/bin/time -v`: LIGGGHTS (`stepping: None`) or tamis on one thread with that stepping.
+pub(crate) struct OneRun {
+    /// Wall seconds per step: the peer's `Loop time`, tamis' stepping time, over `steps`.
+    pub per_step_s: f64,
+    /// Peak RSS, kB.
+    pub rss_kb: Option<u64>,
+    /// The peer's version line, or "tamis".
+    pub who: String,
+}
+
+/// Runs `data` (N = `n` moving spheres) for `steps` steps: LIGGGHTS when `stepping` is `None`
+/// (an error when it is not on `PATH`), else tamis with that stepping (`plain`, `multirate`).
+pub(crate) fn run_once(
+    data: &Path,
+    n: usize,
+    steps: u64,
+    stepping: Option<&str>,
+) -> Result<OneRun, String> {
+    let dir = peers_dir()?;
+    let work = std::env::temp_dir().join("tamis_peers");
+    std::fs::create_dir_all(&work).map_err(|e| format!("{}: {e}", work.display()))?;
+    let runner = match stepping {
+        None if !on_path(Peer::Liggghts.binary()) => {
+            return Err("liggghts is not on PATH (apt-get install liggghts)".into());
+        }
+        None => Runner::Peer(Peer::Liggghts),
+        Some(_) => Runner::Tamis(1),
+    };
+    let mut versions = Vec::new();
+    let s = measure(
+        runner,
+        &dir,
+        data,
+        n,
+        steps,
+        &work,
+        None,
+        &mut versions,
+        stepping.unwrap_or("plain"),
+    )?;
+    Ok(OneRun {
+        per_step_s: s.secs * n as f64,
+        rss_kb: s.rss_kb,
+        who: versions.pop().unwrap_or_else(|| "tamis".into()),
+    })
+}
+
+pub(crate) fn median(mut v: Vec<f64>) -> Option<f64> {
     v.sort_by(f64::total_cmp);
     match v.len() {
         0 => None,
@@ -641,7 +703,17 @@ pub fn run(args: &[String]) -> Result<(), String> {
             let data = dir.join(format!("scenes/scene_{}_{}.data", row.cfg, row.n));
             for (k, &r) in runners.iter().enumerate() {
                 let base = o.baseline.as_deref();
-                match measure(r, &dir, &data, row.n, o.steps, &work, base, &mut versions) {
+                match measure(
+                    r,
+                    &dir,
+                    &data,
+                    row.n,
+                    o.steps,
+                    &work,
+                    base,
+                    &mut versions,
+                    "plain",
+                ) {
                     Ok(s) => {
                         println!(
                             "rep {rep} {} N={} {}: {:.1} ns/particle-step, RSS {}",
