@@ -456,7 +456,7 @@ fn write_scene(r: &mut String, name: &str, runs: &[Measured], peer: Option<&Peer
                 };
                 writeln!(
                     r,
-                    "\nLIGGGHTS ({}) on the same data file: {:.3} ms per step (median of {} runs \
+                    "\n{} on the same data file: {:.3} ms per step (median of {} runs \
                      of {} steps from the file's state, one thread); times the {} steps plain \
                      stepping needed to the last arrival: {} s. tamis against it: plain {}, \
                      multi-rate {}.",
