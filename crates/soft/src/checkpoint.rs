@@ -187,6 +187,7 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
         e.watch = s.watch;
         e.clock = s.clock;
         e.stats = s.stats;
+        e.phase = crate::engine::state::PhaseClock::resume(&e.stats);
         e.ledger = s.ledger;
         if !s.free.grains.is_empty() && e.mr.is_none() {
             return Err(SoftError::Core(tamis_core::CoreError::Codec(

@@ -43,7 +43,9 @@ pub struct RunStats {
     /// open).
     #[serde(default)]
     pub above_top: u64,
-    /// Wall time in `predict`, s.
+    /// Wall time in `predict`, s. The phase times add up to the stepping loop's wall time,
+    /// measured at every step; its split into phases is measured on every
+    /// [`PHASE_EVERY`](crate::engine::PHASE_EVERY)-th step (an estimate, exact in the sum).
     pub t_predict: f64,
     /// Wall time checking and rebuilding the lists, s.
     pub t_lists: f64,

@@ -60,7 +60,21 @@ fn same_state(a: &FrictionEngine, b: &FrictionEngine) {
 #[test]
 fn restart_reproduces_the_uninterrupted_run_bit_for_bit() {
     let mut a = friction_engine(600, 1);
+    let t0 = std::time::Instant::now();
     a.run_steps(4000).unwrap();
+    let elapsed = t0.elapsed().as_secs_f64();
+    // The phase times add up to the stepping loop's wall time (measured at every step, split
+    // on sampled steps): within the call's own, and most of it.
+    let wall = a.stats().wall();
+    assert!(
+        wall <= elapsed && wall > 0.5 * elapsed,
+        "{wall} s of {elapsed} s"
+    );
+    assert!(
+        a.stats().t_forces > 0.0 && a.stats().t_lists > 0.0,
+        "{:?}",
+        a.stats()
+    );
     let resorts_at_checkpoint = a.stats().resorts;
     let bytes = a.checkpoint().unwrap();
     a.run_steps(6000).unwrap();

@@ -38,11 +38,12 @@ use tamis_integrate::{Integrator, State};
 pub use forces::CHUNK;
 pub use lists::{RESORT_EVERY, RESORT_EVERY_EXACT, SHIFT_RANGE};
 pub use multirate::{MIN_FLIGHT, MultirateStats, RETRY_AFTER, RETRY_MAX};
+pub use state::PHASE_EVERY;
 
 use self::forces::with_warm;
 use self::lists::ContactLists;
 use self::multirate::{FreeSet, MrCtx};
-use self::state::{Clock, Columns, Ledger, Watch};
+use self::state::{Clock, Columns, Ledger, PhaseClock, Watch};
 use crate::{RunStats, SoftConfig, SoftError, SoftOutcome, Stepping, StopReason};
 
 /// The pair laws of the two contact classes (thesis §3.5.3: k_npg, e_pg and k_npp, e_pp).
@@ -83,6 +84,8 @@ pub struct Engine<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool>
     pub(crate) watch: Watch,
     pub(crate) clock: Clock,
     pub(crate) stats: RunStats,
+    /// The sampled phase times behind `stats`' phase times.
+    pub(crate) phase: PhaseClock,
     /// Energy dissipated by the contacts and carried out by exits so far (with
     /// `cfg.track_dissipation`).
     pub(crate) ledger: Ledger,
@@ -196,6 +199,7 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
             watch,
             clock: Clock { t0: time, step: 0 },
             stats: RunStats::default(),
+            phase: PhaseClock::default(),
             ledger: Ledger::default(),
             free: FreeSet::default(),
             mr,
@@ -338,12 +342,27 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
     /// [`SoftError::NotFinite`] when a state becomes non-finite; [`SoftError::Search`] or
     /// [`SoftError::PeriodicImagesTooFar`] when the contact lists cannot be built.
     pub fn step_with<O: Observer + Send + ?Sized>(&mut self, obs: &mut O) -> Result<(), SoftError> {
+        self.step_from(obs, Instant::now()).map(|_| ())
+    }
+
+    /// One step whose wall time counts from `t_a` (the end of the previous step in a run, so
+    /// that a step costs one clock reading); returns the end. The phases are timed on every
+    /// [`PHASE_EVERY`]-th step only and [`RunStats`]' phase times are those samples scaled to
+    /// the measured total: with a few stepped particles a step costs about a microsecond, and
+    /// eight clock readings per step were a tenth of it.
+    fn step_from<O: Observer + Send + ?Sized>(
+        &mut self,
+        obs: &mut O,
+        t_a: Instant,
+    ) -> Result<Instant, SoftError> {
         let dt = self.cfg.dt;
+        let timed = self.stats.steps.is_multiple_of(PHASE_EVERY);
+        self.phase.timed = timed;
+        let stamp = || timed.then(Instant::now);
         // On the pool with several threads, an idle worker spins through the sequential phases
         // so that it is awake for the parallel force loop (rayon puts it to sleep otherwise,
         // and waking it at every step cost more than the split saved).
         let warm = self.in_pool && self.cfg.threads > 1;
-        let t_a = Instant::now();
         let (t_b, lists) = with_warm(warm, || {
             let mut st = State {
                 pos: &mut self.cols.pos,
@@ -351,13 +370,13 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
                 omega: &mut self.cols.omega,
             };
             self.integ.predict(&mut st, dt);
-            let t_b = Instant::now();
+            let t_b = stamp();
             (t_b, self.check_lists())
         });
         lists?;
-        let t_c = Instant::now();
+        let t_c = stamp();
         self.forces_at(dt);
-        let t_d = Instant::now();
+        let t_d = stamp();
         let t_e = with_warm(warm, || {
             let c = &mut self.cols;
             let mut st = State {
@@ -366,7 +385,7 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
                 omega: &mut c.omega,
             };
             self.integ.correct(&mut st, &c.acc, &c.alpha, dt);
-            let t_e = Instant::now();
+            let t_e = stamp();
             self.stats.steps += 1;
             self.stats.particle_steps += self.cols.len() as u64;
             self.clock.step += 1;
@@ -374,13 +393,18 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
             t_e
         });
         let t_f = Instant::now();
-        let s = &mut self.stats;
-        s.t_predict += (t_b - t_a).as_secs_f64();
-        s.t_lists += (t_c - t_b).as_secs_f64();
-        s.t_forces += (t_d - t_c).as_secs_f64();
-        s.t_correct += (t_e - t_d).as_secs_f64();
-        s.t_observe += (t_f - t_e).as_secs_f64();
-        Ok(())
+        let ph = &mut self.phase;
+        ph.total += (t_f - t_a).as_secs_f64();
+        if let (Some(b), Some(c), Some(d), Some(e)) = (t_b, t_c, t_d, t_e) {
+            for (k, (x, y)) in [(t_a, b), (b, c), (c, d), (d, e), (e, t_f)]
+                .into_iter()
+                .enumerate()
+            {
+                ph.sampled[k] += (y - x).as_secs_f64();
+            }
+        }
+        ph.write(&mut self.stats);
+        Ok(t_f)
     }
 
     /// Whether the stop rule is met now.
@@ -438,6 +462,7 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
     ) -> Result<StopReason, SoftError> {
         // An observer handed over now may be due already (at the start of a run).
         self.sample_due(obs);
+        let mut t = Instant::now();
         for _ in 0..max_steps {
             if let Some(r) = self.stop_reason() {
                 return Ok(r);
@@ -445,7 +470,7 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
             if obs.stop_requested() {
                 return Ok(StopReason::ObserverDone);
             }
-            self.step_with(obs)?;
+            t = self.step_from(obs, t)?;
         }
         Ok(self
             .stop_reason()

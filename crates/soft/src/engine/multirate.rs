@@ -72,6 +72,9 @@ pub const FREE_EVERY: u64 = 32;
 /// Steps between two checks, in debug builds, that no free particle overlaps anything.
 const DEBUG_CHECK_EVERY: u64 = 16;
 
+/// The liveness bit of [`FreeSet`]'s stamps.
+const LIVE: u64 = 1 << 32;
+
 /// A particle held as its parabola from step `k0`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub(crate) struct FreeGrain {
@@ -141,12 +144,17 @@ pub(crate) struct FreeSet {
     calendar: BTreeSet<(u64, u32, u32)>,
     pub(crate) live: usize,
     pub(crate) stats: MultirateStats,
+    /// Per slot, its generation with a liveness bit ([`FreeSet::is_current`]): the grid and the
+    /// near lists test their entries here, a dense array that stays in cache, not in the
+    /// grains themselves. Rebuilt from `grains` on a restore.
+    #[serde(skip)]
+    stamps: Vec<u64>,
 }
 
 impl FreeSet {
     fn alloc(&mut self, g: FreeGrain) -> u32 {
         self.live += 1;
-        match self.vacant.pop() {
+        let s = match self.vacant.pop() {
             Some(s) => {
                 self.grains[s as usize] = g;
                 s
@@ -155,7 +163,24 @@ impl FreeSet {
                 self.grains.push(g);
                 (self.grains.len() - 1) as u32
             }
+        };
+        self.restamp(s);
+        s
+    }
+
+    /// Whether an entry (slot, generation) is that of a live particle's current certificate.
+    #[inline]
+    fn is_current(&self, slot: u32, epoch: u32) -> bool {
+        self.stamps[slot as usize] == LIVE | u64::from(epoch)
+    }
+
+    fn restamp(&mut self, slot: u32) {
+        let s = slot as usize;
+        if self.stamps.len() < self.grains.len() {
+            self.stamps.resize(self.grains.len(), 0);
         }
+        let g = &self.grains[s];
+        self.stamps[s] = if g.live { LIVE | u64::from(g.epoch) } else { 0 };
     }
 
     fn release(&mut self, slot: u32) {
@@ -165,6 +190,7 @@ impl FreeSet {
         g.epoch = g.epoch.wrapping_add(1);
         self.live -= 1;
         self.vacant.push(slot);
+        self.restamp(slot);
     }
 
     fn schedule(&mut self, slot: u32, step: u64) {
@@ -264,10 +290,7 @@ impl BoxGrid {
         for &c in cells.iter() {
             let v = &mut self.cells[c];
             // Stale entries go when their cell is next written.
-            v.retain(|&(s, gn)| {
-                let g = &set.grains[s as usize];
-                g.live && g.epoch == gn
-            });
+            v.retain(|&(s, gn)| set.is_current(s, gn));
             v.push((slot, epoch));
         }
     }
@@ -277,9 +300,11 @@ impl BoxGrid {
         out.clear();
         self.for_cells(lo, hi, |c| {
             for &(s, gn) in &self.cells[c] {
-                let g = &set.grains[s as usize];
-                if g.live && g.epoch == gn && boxes_meet(lo, hi, g.lo, g.hi, self.len, &self.grid) {
-                    out.push(s);
+                if set.is_current(s, gn) {
+                    let g = &set.grains[s as usize];
+                    if boxes_meet(lo, hi, g.lo, g.hi, self.len, &self.grid) {
+                        out.push(s);
+                    }
                 }
             }
         });
@@ -295,9 +320,11 @@ impl BoxGrid {
         out.clear();
         let per = self.grid.periodic();
         for &(s, ep) in &self.cells[self.grid.cell_of(p) as usize] {
-            let g = &set.grains[s as usize];
-            if g.live && g.epoch == ep && box_dist2(p, g.lo, g.hi, self.len, per) <= reach * reach {
-                out.push(s);
+            if set.is_current(s, ep) {
+                let g = &set.grains[s as usize];
+                if box_dist2(p, g.lo, g.hi, self.len, per) <= reach * reach {
+                    out.push(s);
+                }
             }
         }
         out.sort_unstable();
@@ -728,6 +755,7 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
         gr.lo = c.lo;
         gr.hi = c.hi;
         let epoch = gr.epoch;
+        self.free.restamp(slot);
         self.free.schedule(slot, c.next);
         // The box grid serves particle contacts only.
         if PP {
@@ -863,10 +891,7 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
                     mr.looks += 1;
                 }
                 let nr = &mut mr.near[i];
-                nr.boxes.retain(|&(h, ep)| {
-                    let g = &set.grains[h as usize];
-                    g.live && g.epoch == ep
-                });
+                nr.boxes.retain(|&(h, ep)| set.is_current(h, ep));
                 for &(h, _) in &nr.boxes {
                     let g = &set.grains[h as usize];
                     if box_dist2(p, g.lo, g.hi, len, per) <= (ri + reach) * (ri + reach) {
@@ -1191,6 +1216,9 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
 
     /// Rebuilds the box grid from the free set (after a restore).
     pub(crate) fn refile_free(&mut self) {
+        for s in 0..self.free.grains.len() {
+            self.free.restamp(s as u32);
+        }
         let slots: Vec<usize> = self.free.live_slots().collect();
         if let Some(mr) = self.mr.as_mut().filter(|_| PP) {
             for s in slots {

@@ -63,9 +63,13 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
             self.lists.valid = false;
         }
         if self.mr.is_some() {
-            let t0 = std::time::Instant::now();
-            self.multirate_pass(obs);
-            self.stats.t_multirate += t0.elapsed().as_secs_f64();
+            if self.phase.timed {
+                let t0 = std::time::Instant::now();
+                self.multirate_pass(obs);
+                self.phase.sampled[5] += t0.elapsed().as_secs_f64();
+            } else {
+                self.multirate_pass(obs);
+            }
         }
         self.sample_due(obs);
         if time >= self.watch.next_rest {

@@ -164,3 +164,88 @@ pub(crate) struct Ledger {
     /// Kinetic + potential energy of the particles at their exit, J.
     pub(crate) exited: f64,
 }
+
+/// Steps between two steps whose phases are timed one by one ([`PhaseClock`]). Odd, so that
+/// the timed steps run through every residue of the engine's other periods (multi-rate's
+/// attempts to go free every 32 steps, the re-filings they cause at the next step).
+pub const PHASE_EVERY: u64 = 17;
+
+/// Wall time of the stepping loop, measured at every step, and its split into phases
+/// (predict, lists, forces, correct, observers, and the multi-rate pass within the observers),
+/// measured on every [`PHASE_EVERY`]-th step. [`crate::RunStats`]' phase times are the
+/// sampled ones scaled to the total, so they add up to the measured wall time.
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct PhaseClock {
+    pub(crate) total: f64,
+    pub(crate) sampled: [f64; 6],
+    /// Whether the current step is one whose phases are timed.
+    pub(crate) timed: bool,
+}
+
+impl PhaseClock {
+    /// Writes the scaled phase times into `s`.
+    pub(crate) fn write(&self, s: &mut crate::RunStats) {
+        let sum: f64 = self.sampled[..5].iter().sum();
+        if sum <= 0.0 {
+            return;
+        }
+        let k = self.total / sum;
+        let t = self.sampled.map(|x| x * k);
+        (
+            s.t_predict,
+            s.t_lists,
+            s.t_forces,
+            s.t_correct,
+            s.t_observe,
+            s.t_multirate,
+        ) = (t[0], t[1], t[2], t[3], t[4], t[5]);
+    }
+
+    /// The clock that continues the phase times of a restored run.
+    pub(crate) fn resume(s: &crate::RunStats) -> Self {
+        let sampled = [
+            s.t_predict,
+            s.t_lists,
+            s.t_forces,
+            s.t_correct,
+            s.t_observe,
+            s.t_multirate,
+        ];
+        Self {
+            total: sampled[..5].iter().sum(),
+            sampled,
+            timed: false,
+        }
+    }
+}
+
+#[cfg(test)]
+mod phase_tests {
+    use super::PhaseClock;
+    use crate::RunStats;
+
+    #[test]
+    fn sampled_phases_are_scaled_to_the_measured_total() {
+        let mut c = PhaseClock {
+            total: 10.0,
+            sampled: [0.1, 0.2, 0.3, 0.3, 0.1, 0.05],
+            timed: false,
+        };
+        let mut s = RunStats::default();
+        c.write(&mut s);
+        assert!((s.wall() - 10.0).abs() < 1e-12, "{}", s.wall());
+        assert!((s.t_forces - 3.0).abs() < 1e-12);
+        // The multi-rate pass is part of the observers' time, scaled alike.
+        assert!((s.t_multirate - 0.5).abs() < 1e-12 && s.t_multirate < s.t_observe);
+        // A restored run continues the same split.
+        let mut r = PhaseClock::resume(&s);
+        r.total += 10.0;
+        r.write(&mut s);
+        assert!((s.wall() - 20.0).abs() < 1e-9 && (s.t_forces - 6.0).abs() < 1e-9);
+        // Before any timed step, nothing is invented.
+        c.sampled = [0.0; 6];
+        let mut z = RunStats::default();
+        c.write(&mut z);
+        assert_eq!(z, RunStats::default());
+    }
+}
