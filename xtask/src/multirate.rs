@@ -257,17 +257,7 @@ pub fn run(args: &[String]) -> Result<(), String> {
     if let Some(at) = report.find("## ") {
         report.insert_str(at, &head);
     }
-    let path = out.unwrap_or_else(|| {
-        crate::out::report_path(&crate::out::workspace_root(), "docs/multirate.md", partial)
-    });
-    if partial {
-        crate::out::announce_partial("multirate", &path);
-    }
-    if let Some(d) = path.parent() {
-        std::fs::create_dir_all(d).map_err(|e| e.to_string())?;
-    }
-    std::fs::write(&path, report).map_err(|e| format!("{}: {e}", path.display()))?;
-    println!("wrote {}", path.display());
+    crate::out::write_report(out, "docs/multirate.md", partial, "multirate", &report)?;
     Ok(())
 }
 
@@ -410,6 +400,54 @@ fn write_memory(r: &mut String, steps: u64) {
     writeln!(r).ok();
 }
 
+/// Where each run's time went (the engine's phase times: measured in total, split on sampled
+/// steps), and the speed-up multi-rate stepping would reach if only its stepped particles'
+/// own work (predict, forces, correct) cost anything.
+fn write_phases(r: &mut String, runs: &[Measured]) {
+    writeln!(
+        r,
+        "\nWhere the time goes (s; the engine's phase times, their split sampled on one step in \
+         {}):\n\n| stepping | predict | lists | forces | correct | observers | of which \
+         multi-rate pass | µs per step | ns per executed particle-step | touching contacts per \
+         executed particle-step |\n|---|---|---|---|---|---|---|---|---|---|",
+        tamis_soft::engine::PHASE_EVERY
+    )
+    .ok();
+    for m in runs {
+        let t = &m.stats;
+        let ps = t.particle_steps.max(1) as f64;
+        writeln!(
+            r,
+            "| {} | {:.1} | {:.1} | {:.1} | {:.1} | {:.1} | {:.1} | {:.3} | {:.1} | {:.3} |",
+            m.stepping.name(),
+            t.t_predict,
+            t.t_lists,
+            t.t_forces,
+            t.t_correct,
+            t.t_observe,
+            t.t_multirate,
+            1e6 * t.wall() / t.steps.max(1) as f64,
+            1e9 * t.wall() / ps,
+            (t.pg_contacts + t.pp_contacts) as f64 / ps
+        )
+        .ok();
+    }
+    let plain = runs.iter().find(|m| m.stepping == Stepping::Plain);
+    let multi = runs.iter().find(|m| m.stepping == Stepping::Multirate);
+    if let (Some(p), Some(m)) = (plain, multi) {
+        let own = m.stats.t_predict + m.stats.t_forces + m.stats.t_correct;
+        writeln!(
+            r,
+            "\nThe stepped particles' own work in the multi-rate run (predict, forces, correct: \
+             {own:.1} s) bounds its speed-up at {:.2}× with every other cost at zero; the lists, \
+             the observers and the multi-rate pass take the other {:.1} s.",
+            p.wall / own,
+            m.stats.wall() - own
+        )
+        .ok();
+    }
+}
+
 fn mr_line(s: &MultirateStats) -> String {
     format!(
         "flights {}, wake-ups {}, certificates {}, refused {}, free exits {}",
@@ -476,6 +514,7 @@ fn write_scene(r: &mut String, name: &str, runs: &[Measured], peer: Option<&Peer
             }
         }
     }
+    write_phases(r, runs);
     if let Some(m) = runs.iter().find(|m| m.stepping == Stepping::Multirate) {
         let s = &m.mr;
         let per_flight = s.wakeups as f64 / s.flights.max(1) as f64;
@@ -676,20 +715,12 @@ fn run_ensemble(
         }
     )
     .ok();
-    let path = out.unwrap_or_else(|| {
-        crate::out::report_path(
-            &crate::out::workspace_root(),
-            "docs/multirate-ensemble.md",
-            partial,
-        )
-    });
-    if partial {
-        crate::out::announce_partial("multirate --ensemble", &path);
-    }
-    if let Some(d) = path.parent() {
-        std::fs::create_dir_all(d).map_err(|e| e.to_string())?;
-    }
-    std::fs::write(&path, rep).map_err(|e| format!("{}: {e}", path.display()))?;
-    println!("wrote {}", path.display());
+    crate::out::write_report(
+        out,
+        "docs/multirate-ensemble.md",
+        partial,
+        "multirate --ensemble",
+        &rep,
+    )?;
     Ok(())
 }

@@ -36,6 +36,28 @@ pub fn announce_partial(what: &str, path: &Path) {
     );
 }
 
+/// Writes a report to `out` (when given) or to the committed path `committed` under the
+/// workspace root ([`report_path`]; a partial run, announced as `what`, under
+/// [`PARTIAL_DIR`]), creating its folder, and prints where it went.
+pub fn write_report(
+    out: Option<PathBuf>,
+    committed: &str,
+    partial: bool,
+    what: &str,
+    text: &str,
+) -> Result<PathBuf, String> {
+    let path = out.unwrap_or_else(|| report_path(&workspace_root(), committed, partial));
+    if partial {
+        announce_partial(what, &path);
+    }
+    if let Some(d) = path.parent() {
+        std::fs::create_dir_all(d).map_err(|e| format!("{}: {e}", d.display()))?;
+    }
+    std::fs::write(&path, text).map_err(|e| format!("{}: {e}", path.display()))?;
+    println!("wrote {}", path.display());
+    Ok(path)
+}
+
 /// Parses `args` as the command `name`'s clap arguments; `--help` and `--version` print and
 /// exit 0, a usage error prints and exits 2 (clap's own `Error::exit`).
 pub fn parse_or_exit<T: clap::Parser>(name: &str, args: &[String]) -> T {
