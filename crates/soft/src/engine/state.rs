@@ -165,7 +165,8 @@ pub(crate) struct Ledger {
     pub(crate) exited: f64,
 }
 
-/// Steps between two steps whose phases are timed one by one ([`PhaseClock`]). Odd, so that
+/// Steps between two steps whose phases are timed one by one ([`crate::RunStats`]' phase times
+/// are those samples scaled to the measured total). Odd, so that
 /// the timed steps run through every residue of the engine's other periods (multi-rate's
 /// attempts to go free every 32 steps, the re-filings they cause at the next step).
 pub const PHASE_EVERY: u64 = 17;
@@ -190,27 +191,15 @@ impl PhaseClock {
             return;
         }
         let k = self.total / sum;
-        let t = self.sampled.map(|x| x * k);
-        (
-            s.t_predict,
-            s.t_lists,
-            s.t_forces,
-            s.t_correct,
-            s.t_observe,
-            s.t_multirate,
-        ) = (t[0], t[1], t[2], t[3], t[4], t[5]);
+        for (field, x) in PHASES.iter().zip(self.sampled) {
+            *field(s) = x * k;
+        }
     }
 
     /// The clock that continues the phase times of a restored run.
     pub(crate) fn resume(s: &crate::RunStats) -> Self {
-        let sampled = [
-            s.t_predict,
-            s.t_lists,
-            s.t_forces,
-            s.t_correct,
-            s.t_observe,
-            s.t_multirate,
-        ];
+        let mut s = *s;
+        let sampled = PHASES.map(|field| *field(&mut s));
         Self {
             total: sampled[..5].iter().sum(),
             sampled,
@@ -218,6 +207,16 @@ impl PhaseClock {
         }
     }
 }
+
+/// [`crate::RunStats`]' phase times in [`PhaseClock::sampled`]'s order.
+const PHASES: [fn(&mut crate::RunStats) -> &mut f64; 6] = [
+    |s| &mut s.t_predict,
+    |s| &mut s.t_lists,
+    |s| &mut s.t_forces,
+    |s| &mut s.t_correct,
+    |s| &mut s.t_observe,
+    |s| &mut s.t_multirate,
+];
 
 #[cfg(test)]
 mod phase_tests {
