@@ -177,7 +177,7 @@ pub fn run(args: &[String]) -> Result<(), String> {
                 e.what,
                 match &e.error {
                     None => format!("{:.1} s", e.wall_s),
-                    Some(err) => format!("failed: {err}"),
+                    Some(err) => format!("failed after {:.1} s: {err}", e.wall_s),
                 }
             );
         })),
@@ -199,7 +199,11 @@ pub fn run(args: &[String]) -> Result<(), String> {
         for p in &f.judgement.plots {
             match plot::draw(&out, p) {
                 Ok(file) => plots.entry(f.id).or_default().push(file),
-                Err(e) => eprintln!("validate: Fig {} plot {}: {e}", f.id, p.name),
+                Err(e) => {
+                    // A plot left from an earlier report would show points this one lacks.
+                    let _ = std::fs::remove_file(out.join(format!("{}.svg", p.name)));
+                    eprintln!("validate: Fig {} plot {}: {e}", f.id, p.name);
+                }
             }
         }
     }

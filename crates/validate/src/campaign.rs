@@ -149,7 +149,8 @@ pub struct RunRecord {
     pub engine: String,
     /// Why the run failed (`None`: it finished).
     pub error: Option<String>,
-    /// Wall time of the engine, s.
+    /// Wall time of the engine, s (until the failure for a run that failed in the engine; 0
+    /// for one whose scene or probes could not be built).
     pub wall_s: f64,
     /// Time steps (soft) or events (event engine).
     pub work: u64,
@@ -191,13 +192,15 @@ impl RunRecord {
 pub fn execute(spec: &RunSpec, commit: &str) -> RunRecord {
     let key = spec.key();
     let scene_toml = spec.scene.to_toml_resolved().unwrap_or_default();
-    let fail = |e: String| RunRecord {
+    // A run that fails in the engine (an event budget spent, a non-finite state) has burnt
+    // its time: the record keeps it so that the campaign's engine time is not undercounted.
+    let fail_after = |e: String, wall_s: f64| RunRecord {
         key: key.clone(),
         scene_toml: scene_toml.clone(),
         commit: commit.to_string(),
         engine: spec.scene.engine.key().to_string(),
         error: Some(e),
-        wall_s: 0.0,
+        wall_s,
         work: 0,
         simulated_s: 0.0,
         still_inside: 0,
@@ -211,6 +214,7 @@ pub fn execute(spec: &RunSpec, commit: &str) -> RunRecord {
         summary: RunSummary::from_observations(&Observations::default(), 1.0),
         probes: ProbeData::default(),
     };
+    let fail = |e: String| fail_after(e, 0.0);
     let built = match spec.scene.build() {
         Ok(b) => b,
         Err(e) => return fail(format!("scene: {e}")),
@@ -225,7 +229,7 @@ pub fn execute(spec: &RunSpec, commit: &str) -> RunRecord {
     let t = Instant::now();
     let (out, summary) = match tamis::percolation::run_with(&built, &mut probe) {
         Ok(r) => r,
-        Err(e) => return fail(format!("engine: {e}")),
+        Err(e) => return fail_after(format!("engine: {e}"), t.elapsed().as_secs_f64()),
     };
     let wall_s = t.elapsed().as_secs_f64();
     let obs = out.into_observations();
@@ -631,11 +635,26 @@ mod tests {
     }
 
     #[test]
+    fn a_finished_run_records_its_engine_time() {
+        let r = execute(&tiny(4, 1), "test");
+        assert!(
+            r.error.is_none() && r.wall_s > 0.0,
+            "{:?} {}",
+            r.error,
+            r.wall_s
+        );
+    }
+
+    #[test]
     fn a_failing_scene_is_a_record_not_a_lost_run() {
         let mut s = tiny(4, 1);
         s.scene.contact.e_pg = 1.5;
         let r = execute(&s, "test");
         let e = r.ok().unwrap_err();
         assert!(e.contains("e_pg"), "{e}");
+        assert_eq!(
+            r.wall_s, 0.0,
+            "a scene that cannot be built never reaches the engine"
+        );
     }
 }

@@ -349,7 +349,7 @@ impl<N: NormalLaw, T: TangentialLaw, I: Integrator, const PP: bool> Engine<N, T,
     /// that a step costs one clock reading); returns the end. The phases are timed on every
     /// [`PHASE_EVERY`]-th step only and [`RunStats`]' phase times are those samples scaled to
     /// the measured total: with a few stepped particles a step costs about a microsecond, and
-    /// eight clock readings per step were a tenth of it.
+    /// timing each phase of every step would cost a tenth of that.
     fn step_from<O: Observer + Send + ?Sized>(
         &mut self,
         obs: &mut O,
