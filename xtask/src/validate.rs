@@ -201,7 +201,7 @@ pub fn run(args: &[String]) -> Result<(), String> {
                 Ok(file) => plots.entry(f.id).or_default().push(file),
                 Err(e) => {
                     // A plot left from an earlier report would show points this one lacks.
-                    let _ = std::fs::remove_file(out.join(format!("{}.svg", p.name)));
+                    let _ = std::fs::remove_file(out.join(plot::file_name(p)));
                     eprintln!("validate: Fig {} plot {}: {e}", f.id, p.name);
                 }
             }

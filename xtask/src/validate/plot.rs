@@ -7,9 +7,14 @@ use std::path::Path;
 use tamis_cli::svg::{Axes, Series, xy};
 use tamis_validate::registry::Plot;
 
+/// The SVG file a plot is drawn into, in the report folder.
+pub fn file_name(plot: &Plot) -> String {
+    format!("{}.svg", plot.name)
+}
+
 /// Draws `plot` into `dir/<plot.name>.svg`; returns the file name.
 pub fn draw(dir: &Path, plot: &Plot) -> Result<String, String> {
-    let file = format!("{}.svg", plot.name);
+    let file = file_name(plot);
     let series: Vec<Series> = plot
         .series
         .iter()
