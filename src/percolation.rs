@@ -409,7 +409,8 @@ pub fn event_engine(built: &BuiltScene) -> Result<EventEngine, EventError> {
 /// summarises it; its cost is in `events` and `ns_per_event` (it has no time steps).
 ///
 /// # Errors
-/// [`EventError`] from the engine (a stall, the event budget, an initial overlap…).
+/// [`EventError`] from the engine (a stall, an initial overlap…); a spent event budget ends
+/// the run with `EventStop::EventBudget` instead.
 pub fn run_event(built: &BuiltScene) -> Result<(EventOutcome, Summary), EventError> {
     run_event_with(built, &mut ())
 }

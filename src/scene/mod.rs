@@ -250,9 +250,10 @@ pub struct EventSpec {
     /// Particle–particle collisions through the lateral periodic boundary (the thesis: no,
     /// Lominé 2007 §3.4.3).
     pub periodic_pairs: bool,
-    /// Event budget per released particle (`None`: unlimited): the run fails with
-    /// `EventError::EventBudget` after this × N + [`EVENT_BUDGET_FLOOR`] events, instead of
-    /// grinding on through ever shorter intervals.
+    /// Event budget per released particle (`None`: unlimited): the run ends with
+    /// `EventStop::EventBudget` after this × N + [`EVENT_BUDGET_FLOOR`] events, instead of
+    /// grinding on through ever shorter intervals; the particles still flying then count as
+    /// still inside.
     pub max_events_per_particle: Option<u64>,
 }
 

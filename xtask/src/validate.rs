@@ -207,7 +207,7 @@ pub fn run(args: &[String]) -> Result<(), String> {
             }
         }
     }
-    let failed: Vec<_> = results.records().filter(|r| r.error.is_some()).collect();
+    let failed: Vec<_> = results.records().filter(|r| r.ok().is_err()).collect();
     let mut command = String::from("cargo xtask validate");
     for s in args {
         command.push(' ');

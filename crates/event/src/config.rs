@@ -99,7 +99,8 @@ pub struct EventConfig {
     pub overlap_tolerance: f64,
     /// Cell width, m (default and minimum: the largest particle diameter).
     pub cell_size: Option<f64>,
-    /// Optional cap on processed events.
+    /// Optional cap on processed events: the run ends with
+    /// [`EventStop::EventBudget`](crate::EventStop::EventBudget) after this many.
     pub max_events: Option<u64>,
 }
 

@@ -62,9 +62,6 @@ pub enum EventError {
         /// The configured minimum mean interval, s.
         min_interval: f64,
     },
-    /// The configured event budget ran out.
-    #[error("event budget exhausted: {0} events processed")]
-    EventBudget(u64),
 }
 
 /// `Ok` if `value` is finite and in `[min, max]`, else [`EventError::OutOfRange`] naming it.

@@ -20,6 +20,11 @@ const RECORDER_INTERVAL: f64 = 0.02;
 /// are trapped in the bed by the rest rule, and every one crosses the passage plane D below
 /// the bed top before either. About 2e4 events; the run settles by itself before 1 s.
 fn engine() -> EventEngine {
+    engine_with(EventConfig::default())
+}
+
+/// [`engine`] with `cfg`.
+fn engine_with(cfg: EventConfig) -> EventEngine {
     let big_d = 0.016;
     let d = big_d / 5.0;
     let l = 5.0 * big_d;
@@ -41,7 +46,7 @@ fn engine() -> EventEngine {
         passage_z: Some(top - big_d),
         ..ObserverConfig::none()
     };
-    EventEngine::new(system, EventConfig::default(), observe, stop_at(5.0)).unwrap()
+    EventEngine::new(system, cfg, observe, stop_at(5.0)).unwrap()
 }
 
 /// Keeps every record it is told, in the order it is told.
@@ -364,4 +369,33 @@ fn every_processed_event_is_noted_once() {
     // Every rest is noted (a pair collision can rest both particles under one note).
     let rested = n.iter().filter(|e| e.rested).count();
     assert!(rested > 0 && rested <= out.observations.trapped.len());
+}
+
+#[test]
+fn a_spent_event_budget_ends_the_run_as_an_account() {
+    let full = engine().run().unwrap();
+    assert_eq!(full.stop, EventStop::Settled);
+    let budget = full.events / 2;
+    let cfg = |max| EventConfig {
+        max_events: Some(max),
+        ..EventConfig::default()
+    };
+    let out = engine_with(cfg(budget)).run().unwrap();
+    assert_eq!(out.stop, EventStop::EventBudget);
+    assert_eq!(out.events, budget);
+    // Halfway through, some particles are still flying: they are counted, not lost.
+    assert!(out.still_inside > 0, "{out:?}");
+    out.observations.check_accounting(out.still_inside).unwrap();
+    assert_eq!(
+        out.observations.exits.len() + out.observations.trapped.len() + out.still_inside,
+        out.observations.released
+    );
+    // The events before the budget ran out are the full run's.
+    let n = out.observations.exits.len();
+    assert!(n < full.observations.exits.len());
+    assert_eq!(out.observations.exits[..], full.observations.exits[..n]);
+    // A budget the run does not reach changes nothing; one that ends with the last event
+    // leaves the run settled.
+    same_outcome(&full, &engine_with(cfg(full.events + 1)).run().unwrap());
+    same_outcome(&full, &engine_with(cfg(full.events)).run().unwrap());
 }

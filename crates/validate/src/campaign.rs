@@ -23,7 +23,7 @@ use crate::probe::{ProbeData, ProbeObserver, Probes};
 
 /// Version of the stored record layout and of what a run computes; part of every key, so a
 /// change of either never reads an old record as a new one.
-pub const RECORD_FORMAT: u32 = 1;
+pub const RECORD_FORMAT: u32 = 2;
 
 /// One run: a scene (seeds included) and the probes it records.
 #[derive(Debug, Clone, PartialEq)]
@@ -178,12 +178,27 @@ pub struct RunRecord {
     pub probes: ProbeData,
 }
 
+/// [`RunRecord::stop`] of an event-driven run that spent its event budget.
+pub const STOP_EVENT_BUDGET: &str = "EventBudget";
+
 impl RunRecord {
-    /// The record, or the run's error message.
+    /// The record, or why it cannot stand for its scene: the run's error, or an event budget
+    /// spent before the run's end. A spent budget leaves the slowest particles inside, so a
+    /// mean over the exited ones would be biased fast; the record keeps the account (exited,
+    /// trapped, still inside at the last event) and the message gives it.
     pub fn ok(&self) -> Result<&Self, String> {
         match &self.error {
-            None => Ok(self),
             Some(e) => Err(e.clone()),
+            None if self.stop == STOP_EVENT_BUDGET => Err(format!(
+                "event budget spent after {} events at t = {:.3} s: {} of {} particles exited, {} trapped, {} still inside",
+                self.work,
+                self.simulated_s,
+                self.summary.exited,
+                self.summary.released,
+                self.summary.trapped,
+                self.still_inside
+            )),
+            None => Ok(self),
         }
     }
 }
@@ -192,7 +207,7 @@ impl RunRecord {
 pub fn execute(spec: &RunSpec, commit: &str) -> RunRecord {
     let key = spec.key();
     let scene_toml = spec.scene.to_toml_resolved().unwrap_or_default();
-    // A run that fails in the engine (an event budget spent, a non-finite state) has burnt
+    // A run that fails in the engine (a stall, a non-finite state) has burnt
     // its time: the record keeps it so that the campaign's engine time is not undercounted.
     let fail_after = |e: String, wall_s: f64| RunRecord {
         key: key.clone(),
@@ -406,7 +421,7 @@ pub struct RunEvent {
     pub key: RunKey,
     /// Its one-line description.
     pub what: String,
-    /// Its error, if it failed.
+    /// Why it cannot stand for its scene ([`RunRecord::ok`]), if it cannot.
     pub error: Option<String>,
     /// Its engine wall time, s.
     pub wall_s: f64,
@@ -497,7 +512,7 @@ impl Campaign {
                                 total,
                                 key: r.key.clone(),
                                 what: describe(&spec.scene),
-                                error: r.error.clone(),
+                                error: r.ok().err(),
                                 wall_s: r.wall_s,
                             });
                         }
@@ -642,6 +657,29 @@ mod tests {
             "{:?} {}",
             r.error,
             r.wall_s
+        );
+    }
+
+    #[test]
+    fn a_spent_event_budget_is_an_account_that_cannot_stand_for_its_scene() {
+        assert_eq!(
+            format!("{:?}", tamis::event::EventStop::EventBudget),
+            STOP_EVENT_BUDGET,
+            "the engine's stop reason as `execute` records it"
+        );
+        let mut r = execute(&tiny(4, 1), "test");
+        assert!(r.ok().is_ok(), "{:?}", r.error);
+        // As a run stopped by the budget records it: one particle still flying.
+        r.stop = STOP_EVENT_BUDGET.into();
+        r.still_inside = 1;
+        r.summary.exited = 3;
+        r.work = 2_000_004;
+        let e = r.ok().unwrap_err();
+        assert!(
+            e.contains("event budget spent after 2000004 events")
+                && e.contains("3 of 4 particles exited")
+                && e.contains("1 still inside"),
+            "{e}"
         );
     }
 

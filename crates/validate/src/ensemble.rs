@@ -221,7 +221,7 @@ fn welch(a: &[f64], b: &[f64]) -> Option<(Estimate, f64)> {
 }
 
 fn exit_times(r: &RunRecord) -> Vec<f64> {
-    if r.error.is_some() {
+    if r.ok().is_err() {
         return Vec::new();
     }
     r.obs.exits.iter().map(|x| x.time).collect()

@@ -45,12 +45,13 @@ pub struct Mode {
 }
 
 impl Mode {
-    /// The defaults of a size: smoke 1 seed (no growth), quick 2 growing to 4, full 3
-    /// growing to 12.
+    /// The defaults of a size: smoke 1 seed and quick 2, neither growing (quick must finish
+    /// within 45 min on 2 cores: one round of 2 seeds takes about 41, a second round to 4
+    /// seeds about 30 more; `--max-seeds 4` asks for it); full 3 growing to 12.
     pub fn of(size: Size) -> Self {
         let (seeds, max_seeds) = match size {
             Size::Smoke => (1, 1),
-            Size::Quick => (2, 4),
+            Size::Quick => (2, 2),
             Size::Full => (3, 12),
         };
         Self {

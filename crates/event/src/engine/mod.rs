@@ -380,8 +380,8 @@ impl EventEngine {
     /// Runs until every particle has exited or rested, or the time cap.
     ///
     /// # Errors
-    /// [`EventError::Stall`] on inelastic collapse, [`EventError::EventBudget`], or an
-    /// accounting failure.
+    /// [`EventError::Stall`] on inelastic collapse, or an accounting failure. A spent event
+    /// budget is not an error: the run ends with [`EventStop::EventBudget`].
     pub fn run(&mut self) -> Result<EventOutcome, EventError> {
         self.run_with(&mut ())
     }
@@ -544,11 +544,7 @@ impl EventEngine {
             self.recorder.event(&note);
             obs.event(&note);
             self.check_stall()?;
-            if let Some(max) = self.cfg.max_events
-                && self.events >= max
-            {
-                return Err(EventError::EventBudget(self.events));
-            }
+            let budget_spent = self.cfg.max_events.is_some_and(|max| self.events >= max);
             // Stale entries make every pop dearer: compact when they dominate (amortised O(1)).
             if self.cal.len() > self.compact_at {
                 self.compact();
@@ -558,6 +554,8 @@ impl EventEngine {
             }
             if self.active == 0 {
                 self.finish(self.now, EventStop::Settled, obs);
+            } else if budget_spent {
+                self.finish(self.now, EventStop::EventBudget, obs);
             } else if obs.stop_requested() || self.recorder.stop_requested() {
                 self.finish(self.now, EventStop::Observer, obs);
             }

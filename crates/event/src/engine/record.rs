@@ -70,6 +70,10 @@ pub enum EventStop {
     /// An observer's `stop_requested` turned true after an event; the particles still flying
     /// were advanced to its time. A run that settles at that same event says `Settled`.
     Observer,
+    /// The event budget ([`EventConfig::max_events`](crate::EventConfig::max_events)) ran
+    /// out; the particles still flying were advanced to the last event's time and count as
+    /// still inside, so the run ends as an account rather than an error.
+    EventBudget,
 }
 
 impl EventOutcome {
