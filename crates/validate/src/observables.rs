@@ -98,16 +98,57 @@ pub fn t_init_values(r: &RunRecord) -> Vec<f64> {
     r.obs.first_passage.iter().map(|p| p.time - t0).collect()
 }
 
+/// Where the particles that never crossed H_init are: "only X of N particles crossed H_init;
+/// of the other K, k trapped a–b D below the bed top, m still inside" (and how many exited
+/// without a recorded passage, if any). A figure that
+/// cannot use a run says why, with this account (for instance grains held in friction wedges
+/// above H_init, docs/thesis.md).
+pub fn passage_account(r: &RunRecord) -> String {
+    let crossed: std::collections::HashSet<u32> =
+        r.obs.first_passage.iter().map(|p| p.id).collect();
+    let n = r.obs.released;
+    let others = n.saturating_sub(crossed.len());
+    if others == 0 {
+        return format!("all {n} particles crossed H_init");
+    }
+    let mut s = format!("only {} of {n} particles crossed H_init", crossed.len());
+    let depths: Vec<f64> = r
+        .obs
+        .trapped
+        .iter()
+        .filter(|t| !crossed.contains(&t.id))
+        .map(|t| (r.bed_top - t.position.z) / r.bed_diameter)
+        .collect();
+    let exited = r
+        .obs
+        .exits
+        .iter()
+        .filter(|e| !crossed.contains(&e.id))
+        .count();
+    let inside = others.saturating_sub(depths.len() + exited);
+    s += &format!("; of the other {others}, {} trapped", depths.len());
+    if !depths.is_empty() {
+        let lo = depths.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = depths.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        s += &if depths.iter().all(|d| d.is_finite()) {
+            format!(" {lo:.1}–{hi:.1} D below the bed top")
+        } else {
+            " (depth unknown: no bed top in the record)".to_string()
+        };
+    }
+    if exited > 0 {
+        s += &format!(", {exited} exited without a recorded passage");
+    }
+    s += &format!(", {inside} still inside");
+    s
+}
+
 /// ⟨t_init⟩ with its standard error over particles, s; an error if fewer than 99 % of the
-/// released particles crossed H_init.
+/// released particles crossed H_init, with the account of [`passage_account`].
 pub fn mean_t_init(r: &RunRecord) -> Result<Estimate, String> {
     let v = t_init_values(r);
     if v.len() * 100 < r.obs.released * 99 {
-        return Err(format!(
-            "only {} of {} particles crossed H_init",
-            v.len(),
-            r.obs.released
-        ));
+        return Err(passage_account(r));
     }
     let n = v.len() as f64;
     let m = v.iter().sum::<f64>() / n;
@@ -130,6 +171,71 @@ pub fn t_star(t: Estimate, bed_d: f64) -> Estimate {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::campaign::RunKey;
+    use crate::probe::ProbeData;
+    use tamis_analysis::RunSummary;
+    use tamis_core::{DVec3, ExitRecord, Observations, PassageRecord, TrappedRecord};
+
+    /// A record of 10 particles: ids 0–6 crossed H_init and exited, 7–8 were trapped 1.0 D and
+    /// 1.5 D below the bed top (z = 0.20 m, D = 0.016 m), 9 is still inside.
+    fn record() -> RunRecord {
+        let mut obs = Observations::new(10);
+        for id in 0..7 {
+            let time = 0.1 + 0.01 * id as f64;
+            obs.first_passage.push(PassageRecord { id, time });
+            obs.exits.push(ExitRecord {
+                id,
+                time: time + 0.5,
+                x: 0.0,
+                y: 0.0,
+            });
+        }
+        for (id, depth) in [(7, 1.0), (8, 1.5)] {
+            obs.trapped.push(TrappedRecord {
+                id,
+                position: DVec3::new(0.0, 0.0, 0.20 - depth * 0.016),
+                since: 0.3,
+            });
+        }
+        RunRecord {
+            key: RunKey("k".into()),
+            scene_toml: String::new(),
+            commit: String::new(),
+            engine: "soft".into(),
+            error: None,
+            wall_s: 0.0,
+            work: 0,
+            simulated_s: 2.0,
+            still_inside: 1,
+            stop: "TimeCap".into(),
+            h_init: 0.20 - 2.0 * 0.016,
+            bed_top: 0.20,
+            bed_diameter: 0.016,
+            particle_diameter: 0.0016,
+            blob_ids: vec![(0, 10)],
+            summary: RunSummary::from_observations(&obs, 0.20 - 2.0 * 0.016),
+            obs,
+            probes: ProbeData::default(),
+        }
+    }
+
+    #[test]
+    fn a_run_short_of_passages_says_where_the_others_are() {
+        let r = record();
+        let e = mean_t_init(&r).unwrap_err();
+        assert_eq!(
+            e,
+            "only 7 of 10 particles crossed H_init; of the other 3, 2 trapped 1.0–1.5 D below \
+             the bed top, 1 still inside"
+        );
+        // Once every particle has crossed, there is an estimate and nothing to account for.
+        let mut all = record();
+        for id in 7..10 {
+            all.obs.first_passage.push(PassageRecord { id, time: 0.2 });
+        }
+        assert!(mean_t_init(&all).is_ok());
+        assert_eq!(passage_account(&all), "all 10 particles crossed H_init");
+    }
 
     #[test]
     fn combine_uses_the_larger_error_and_inflates_one_seed() {

@@ -54,7 +54,7 @@ pub struct Percolation {
     pub h_over_d: f64,
     /// Lateral box side L/D.
     pub lateral_over_d: f64,
-    /// Bed size dispersion (uniform, full width relative to D).
+    /// Bed size dispersion δ: uniform, relative half-width (diameters in [D(1−δ), D(1+δ)]).
     pub dispersion: f64,
     /// Particle–bed restitution e_pg.
     pub e_pg: f64,

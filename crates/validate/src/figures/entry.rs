@@ -204,8 +204,8 @@ pub(crate) fn window_w(r: &RunRecord) -> Result<(f64, f64), String> {
     let k95 = ((0.95 * n as f64).ceil() as usize).max(1);
     let Some(&start) = tp.get(k95 - 1) else {
         return Err(format!(
-            "only {} of {n} particles passed H_init (W needs 95 %)",
-            tp.len()
+            "{} (W needs 95 %)",
+            observables::passage_account(r)
         ));
     };
     let te = exit_times(r);
