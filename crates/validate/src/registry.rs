@@ -46,7 +46,7 @@ pub struct Mode {
 
 impl Mode {
     /// The defaults of a size: smoke 1 seed and quick 2, neither growing (quick must finish
-    /// within 45 min on 2 cores: one round of 2 seeds takes about 41, a second round to 4
+    /// within 45 min on 2 cores: one round of 2 seeds takes 35–41, a second round to 4
     /// seeds about 30 more; `--max-seeds 4` asks for it); full 3 growing to 12.
     pub fn of(size: Size) -> Self {
         let (seeds, max_seeds) = match size {
